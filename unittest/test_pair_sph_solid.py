@@ -343,6 +343,8 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
     ("pair_style sph/solid density_correction diagonal\n",
      ["Pair sph/solid", "density_correction 'diagonal' unknown", "matrix or trace"]),
     ("pair_style sph/solid bmax 0.5\n", ["Pair sph/solid", "bmax must be >= 1"]),
+    ("pair_style sph/solid hourglass -1\n", ["Pair sph/solid", "hourglass needs a coefficient >= 0, got -1"]),
+    ("pair_style sph/solid hourglass\n", ["Pair sph/solid", "keyword hourglass needs"]),
     ("pair_style sph/solid momentum_correction maybe\n",
      ["Pair sph/solid", "momentum_correction 'maybe' unknown", "yes or no"]),
     ("pair_style sph/solid interface contact momentum_correction yes scheme strain sph\n"
@@ -509,3 +511,67 @@ def test_momentum_correction_does_the_work_of_the_corrected_strain_rate(run_deck
     assert abs(cspm_corr[0]) < 1e-3
     # linear momentum stays zero (the pair force is antisymmetric), relative to m v ~ 1e-3 * 144
     assert abs(corr[1]) < 1e-12 and abs(corr[2]) < 1e-12
+
+
+# a free disordered block whose velocity is v = G x (+ noise): at the set-up force
+# evaluation the stress is 0 (rho = rho0, S = 0), so each atom's de/dt is the heat of the
+# viscosity terms alone
+HG_BLOCK = """
+units lj
+dimension 2
+boundary s s p
+atom_style sph
+atom_modify map array
+lattice sq 1.0
+region box block -2 22 -2 22 -0.5 0.5
+create_box 1 box
+region rb block 0 20 0 20 INF INF
+create_atoms 1 region rb
+displace_atoms all random 0.1 0.1 0 4711 units box
+region inner block 5.5 14.5 5.5 14.5 INF INF
+group inner region inner
+pair_style sph/solid energy yes {keywords}
+pair_coeff 1 1 rho0 1.0 h 1.3 eos linear 1.0 strength elastic 0.5
+mass 1 1.0
+set group all sph/rho 1.0
+set group all sph/e 0.0
+variable vx atom -0.010*x+0.004*y+{noise}*random(-1,1,811)
+variable vy atom -0.002*x+0.006*y+{noise}*random(-1,1,812)
+velocity all set v_vx v_vy 0 units box
+fix integrate all sph/solid
+compute de all property/atom desph
+variable heat atom mass*c_de
+variable pw atom fx*vx+fy*vy+mass*c_de
+variable pa atom abs(fx*vx+fy*vy)+abs(mass*c_de)
+compute hin inner reduce sum v_heat
+compute pw all reduce sum v_pw v_pa
+run 0
+print "RESULT $(c_hin:%.17g) $(c_pw[1]:%.17g) $(c_pw[2]:%.17g)"
+"""
+
+
+def _hg_block(run_deck, keywords, noise):
+    proc = run_deck(HG_BLOCK.format(keywords=keywords, noise=noise),
+                    name=f"in.hg-{abs(hash((keywords, noise)))}")
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
+    return [float(v) for v in line.split()[1:]]
+
+
+def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck):
+    """hourglass a: a viscosity on v_ij - (L_i + L_j) x_ij / 2 of same-side pairs.  A
+    linear velocity field (compression, shear and rotation) gives it nothing to act on:
+    away from the block's edges (where the bounded B scales L down) the heat is 0 to
+    round-off, while Monaghan's viscosity of the same coefficient heats the same atoms.
+    With noise on the velocities it dissipates (heat > 0).  In every case the pair
+    forces do exactly the work booked as heat: sum f.v + sum m de/dt = 0."""
+    hg_lin = _hg_block(run_deck, "hourglass 1.0", 0.0)
+    av_lin = _hg_block(run_deck, "viscosity 1.0 0 0.1", 0.0)
+    hg_noise = _hg_block(run_deck, "hourglass 1.0", 1e-3)
+    # measured: interior heat 4.2e-3 (Monaghan), -9.6e-20 (hourglass), 4.9e-5 (hourglass,
+    # noise 1e-3); net power <= 3e-20 against a power scale of 1e-3 .. 6e-2
+    assert av_lin[0] > 1e-3, av_lin
+    assert abs(hg_lin[0]) < 1e-14 * av_lin[0], (hg_lin, av_lin)
+    assert hg_noise[0] > 1e-6, hg_noise
+    for net, scale, name in ((hg_lin[1], hg_lin[2], "linear"), (hg_noise[1], hg_noise[2], "noise")):
+        assert abs(net) < 1e-10 * scale, (name, net, scale)

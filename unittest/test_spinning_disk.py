@@ -23,3 +23,4 @@ def test_default_conserves_energy_and_angular_momentum():
     assert b.angmom_error_max < 1e-12, b
     assert a.energy_error_max < 1e-6, a
     assert b.energy_error_max < a.energy_error_max / 2.5, (a, b)
+

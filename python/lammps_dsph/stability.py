@@ -217,12 +217,20 @@ def _variants(case: str, labels: dict[str, dict[str, str]], common: dict[str, st
 # -- oscillating plate and rubber rings: without and with artificial stress
 
 
+HOURGLASS = "hourglass 0.5"
+HOURGLASS_SCHEMES = ("dsph",)
+
+
 def _astress_variants(case: str, dx: float, tend: str) -> list[Variant]:
-    """The case without and with artificial stress (epsilon 0.3, n 4, dp = dx)."""
+    """The case without and with artificial stress (epsilon 0.3, n 4, dp = dx); for the
+    default scheme also with the hourglass viscosity (pair_style keyword hourglass)."""
     common = {"dx": str(dx), "tend": tend, "every": "1"}
     labels = {"no artificial stress": {"astress": ""},
               "artificial stress": {"astress": f"artificial_stress 0.3 4 {dx}"}}
-    return _variants(case, labels, common)
+    runs = _variants(case, labels, common)
+    damped = {f"{label}, {HOURGLASS}": {**lv, "pairx": HOURGLASS} for label, lv in labels.items()}
+    runs += [v for v in _variants(case, damped, common) if v.scheme in HOURGLASS_SCHEMES]
+    return runs
 
 
 def plate_variants(quick: bool) -> list[Variant]:

@@ -64,7 +64,7 @@ PairSPHSolid::PairSPHSolid(LAMMPS *lmp) :
   one_coeff = 0;
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 6;    // rho, or the 6 components of B (corrected stress force)
+  comm_forward = 15;    // rho, or B (6, corrected stress force) and L (9, hourglass)
   comm_reverse = S_MAXCOLS;
 }
 
@@ -92,7 +92,7 @@ PairSPHSolid::~PairSPHSolid()
 
 /* ----------------------------------------------------------------------
    pair_style sph/solid [density continuity|summation] [scheme Q E]...
-     [viscosity alpha beta eta] [interface paper|contact|riemann]
+     [viscosity alpha beta eta] [hourglass a] [interface paper|contact|riemann]
      [contact_velocity yes|no] [interface_tension yes|no]
      [artificial_stress eps n dp] [momentum standard|volume]
      [momentum_correction yes|no] [bmax b]
@@ -169,6 +169,12 @@ void PairSPHSolid::settings(int narg, char **arg)
         error->all(FLERR, "{}: viscosity needs alpha >= 0, beta >= 0 and eta > 0, got {} {} {}",
                    STYLE, arg[iarg + 1], arg[iarg + 2], arg[iarg + 3]);
       iarg += 4;
+    } else if (key == "hourglass") {
+      need(2, "a coefficient alpha_hg >= 0");
+      o.hourglass = number(1);
+      if (!(o.hourglass >= 0.0))
+        error->all(FLERR, "{}: hourglass needs a coefficient >= 0, got {}", STYLE, arg[iarg + 1]);
+      iarg += 2;
     } else if (key == "interface") {
       static const InterfaceModel models[3] = {InterfaceModel::PAPER, InterfaceModel::CONTACT,
                                                InterfaceModel::RIEMANN};
@@ -234,7 +240,7 @@ void PairSPHSolid::settings(int narg, char **arg)
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "{}: unknown keyword '{}'; expected density, scheme, viscosity, interface, "
+                 "{}: unknown keyword '{}'; expected density, scheme, viscosity, hourglass, interface, "
                  "contact_velocity, interface_tension, artificial_stress, momentum, "
                  "momentum_correction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
@@ -413,9 +419,10 @@ void PairSPHSolid::make_plan()
   p.sph_energy = o.energy == EST_SPH;
   p.viscosity = o.alpha > 0.0 || o.beta > 0.0;
   p.astress = o.astress_eps > 0.0;
+  p.hourglass = o.hourglass > 0.0;
   // no strength, no artificial stress, an SPH (or summation) density and the SPH
   // energy form: nothing needs the velocity gradient, every term is a pair sum
-  p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure &&
+  p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.hourglass &&
       (o.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
   const bool dens = p.continuity;
   const bool estimate_energy = p.energy;
@@ -569,10 +576,10 @@ void PairSPHSolid::compute(int eflag, int vflag)
       if (plan_.yields) check_yield_surface();
       run_pass(&PairSPHSolid::repack_solid_atoms, nall);
     }
-    if (plan_.correction) {
-      // the neighbours' B for the corrected stress force
+    if (plan_.correction || plan_.hourglass) {
+      // the neighbours' B for the corrected stress force, their L for the hourglass term
       forward_mode_ = 1;
-      comm->forward_comm(this, 6);
+      comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.hourglass ? 9 : 0));
       forward_mode_ = 0;
     }
     run_pass(momentum_fn_, inum);
@@ -665,8 +672,13 @@ int PairSPHSolid::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
+    double **state = plan_.hourglass ? fix_->state() : nullptr;
+    for (int i = 0; i < n; ++i) {
+      if (plan_.correction)
+        for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
+      if (state)
+        for (int k = 0; k < 9; ++k) buf[m++] = state[list_[i]][column(VELGRAD) + k];
+    }
     return m;
   }
   const double *rho = atom->rho;
@@ -678,8 +690,13 @@ void PairSPHSolid::unpack_forward_comm(int n, int first, double *buf)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    for (int i = first; i < first + n; ++i)
-      for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];
+    double **state = plan_.hourglass ? fix_->state() : nullptr;
+    for (int i = first; i < first + n; ++i) {
+      if (plan_.correction)
+        for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];
+      if (state)
+        for (int k = 0; k < 9; ++k) state[i][column(VELGRAD) + k] = buf[m++];
+    }
     return;
   }
   double *rho = atom->rho;

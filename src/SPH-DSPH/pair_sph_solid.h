@@ -34,6 +34,7 @@ class PairSPHSolid : public Pair {
     bool summation = false;    // density summation instead of continuity
     Estimate density = EST_DSPH, strain = EST_DSPH, energy = EST_SPH;
     double alpha = 0.0, beta = 0.0, eta = 0.1;    // Monaghan viscosity
+    double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
     bool volume_form = true;    // momentum (sigma_i + sigma_j)/(rho_i rho_j), else sigma/rho^2
@@ -54,6 +55,7 @@ class PairSPHSolid : public Pair {
     bool energy = false, sph_energy = true;      // integrate e; SPH (pair) energy form
     bool strength = false, yields = false;
     bool viscosity = false, astress = false;
+    bool hourglass = false;         // same-side pairs: viscosity on the reconstruction residual
     bool clamp = true;              // contact pairs transmit no tension
     bool contact = false;           // contact pairs enter DSPH with an interface velocity
     bool riemann = false;           // ... the acoustic Riemann velocity of pairs in compression

@@ -646,6 +646,9 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
   const bool riemann = pl.riemann, clamp = pl.clamp, av = pl.viscosity, as = pl.astress;
   const bool failure = pl.failure;
   double **bmat = atoms_.bmat, **rstress = atoms_.rstress;
+  const bool hg = pl.hourglass;
+  const double alpha_hg = opt_.hourglass;
+  double **state = hg ? fix_->state() : nullptr;
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
@@ -715,7 +718,14 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
       const double visc = av ? terms::monaghan_pi(vr, rsq, hrow[jtype], eta2, alpha, beta,
                                                   0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
                              : 0.0;
-      const double fv = mm * visc * dwr;
+      // the hourglass viscosity: same-side pairs, on what a linear field does not explain
+      const double vhg = (hg && same_side)
+          ? terms::hourglass_pi(terms::reconstruction_residual<D>(vr, state[i] + column(VELGRAD),
+                                                                  state[j] + column(VELGRAD), dx),
+                                rsq, hrow[jtype], eta2, alpha_hg, 0.5 * (ai.c + aj.c),
+                                0.5 * (ai.rho + aj.rho))
+          : 0.0;
+      const double fv = mm * (visc + vhg) * dwr;
       double fij[D];
       for (int k = 0; k < D; ++k) fij[k] = ww * fs[k] - fv * dx[k];
       if (vflag_either) tally_virial(i, j, fij, dx, D);

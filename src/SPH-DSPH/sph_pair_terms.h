@@ -155,6 +155,34 @@ inline double monaghan_pi(double vr, double rsq, double h, double eta2, double a
   return h * vm * (beta * h * vm - alpha * cbar * q) / (q * q * rhobar);
 }
 
+// Linear-reconstruction residual of a pair (the velocity jump that a linear field with
+// the two atoms' velocity gradients does not explain), times r:
+//   delta_r = (v_ij - 1/2 (L_i + L_j) x_ij) . x_ij,   x_ij = x_i - x_j, v_ij = v_i - v_j,
+// L^{ab} = dv^a/dx^b stored row-major 3x3.  It is 0 for every linear velocity field
+// (rigid rotation included), so a dissipation built on it leaves smooth motion alone
+// and acts on the zero-energy (hourglass, pairing) modes the corrected gradient
+// does not see.
+template <int D>
+inline double reconstruction_residual(double vr, const double *li, const double *lj,
+                                      const double *dx)
+{
+  double lin = 0.0;
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) lin += dx[a] * 0.5 * (li[3 * a + b] + lj[3 * a + b]) * dx[b];
+  return vr - lin;
+}
+
+// Hourglass (zero-energy mode) viscosity on the reconstruction residual, of either sign:
+//   Pi^hg_ij = -alpha_hg cbar h delta_r / ((r^2 + (eta h)^2) rhobar)
+// entering the pair force like Monaghan's Pi (F_ij = -m_i m_j Pi grad_i W_ij); with
+// L_i = L_j = 0 and an approaching pair it is Monaghan's linear term.  Its heat,
+// 1/2 m_i m_j Pi v_ij . grad_i W per atom, keeps K + sum m e.
+inline double hourglass_pi(double delta_r, double rsq, double h, double eta2, double alpha_hg,
+                           double cbar, double rhobar)
+{
+  return -alpha_hg * cbar * h * delta_r / ((rsq + eta2 * h * h) * rhobar);
+}
+
 // Pair work of the stress term (SPH energy form), what i and j receive:
 //   plain:      E_i = E_j = -1/2 w_i w_j f . v_ij        (f = (t_i + t_j) grad W)
 //   corrected:  E_i = -w_i w_j out_i . v_ij,  E_j = -w_i w_j out_j . v_ij

@@ -624,6 +624,37 @@ static void test_pair_terms()
     check(close(monaghan_pi(vr, rsq, h, eta2, 1.0, 2.0, 10.0, 4.0), ref, 1e-14), "monaghan_pi");
     check(monaghan_pi(0.3, rsq, h, eta2, 1.0, 2.0, 10.0, 4.0) == 0.0, "monaghan_pi receding pair");
   }
+  // reconstruction residual (v_ij - 1/2 (L_i + L_j) x_ij) . x_ij: 0 for every linear field
+  // (stretch, shear, rigid rotation) even when L_i != L_j average to it; the hourglass Pi
+  {
+    const double L[9] = {0.3, -1.2, 0.0, 1.2, -0.1, 0.0, 0.0, 0.0, 0.0};    // shear + rotation
+    const double xi[2] = {0.4, -0.7}, xj[2] = {-0.2, 0.5};
+    double dx[2], vr = 0.0;
+    for (int a = 0; a < 2; ++a) dx[a] = xi[a] - xj[a];
+    for (int a = 0; a < 2; ++a) {
+      double vij = 0.0;    // v = L x + v0: v_i - v_j = L (x_i - x_j)
+      for (int b = 0; b < 2; ++b) vij += L[3 * a + b] * dx[b];
+      vr += vij * dx[a];
+    }
+    double li[9], lj[9];
+    for (int k = 0; k < 9; ++k) {
+      li[k] = L[k] + 0.05 * k;
+      lj[k] = L[k] - 0.05 * k;
+    }
+    check(std::fabs(reconstruction_residual<2>(vr, L, L, dx)) < 1e-15, "reconstruction residual of a linear field");
+    check(std::fabs(reconstruction_residual<2>(vr, li, lj, dx)) < 1e-15, "reconstruction residual, L averaged");
+    const double zero[9] = {};
+    check(reconstruction_residual<2>(vr, zero, zero, dx) == vr, "reconstruction residual without L is v_ij . x_ij");
+    // a pairing mode: i and j approach while L says nothing; hand value and the sign
+    // (Pi < 0 when the residual closes the pair: the force pushes them apart)
+    const double h = 0.5, eta2 = 0.01, rsq = 1.0;
+    check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), 0.4 * 10.0 * 0.5 * 2.0 / ((1.0 + 0.0025) * 4.0), 1e-14),
+          "hourglass_pi hand value");
+    check(hourglass_pi(2.0, rsq, h, eta2, 0.4, 10.0, 4.0) == -hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0),
+          "hourglass_pi acts on opening residuals too, with the opposite sign");
+    check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), monaghan_pi(-2.0, rsq, h, eta2, 0.4, 0.0, 10.0, 4.0), 1e-14),
+          "hourglass_pi with L = 0 on an approaching pair is Monaghan's linear term");
+  }
   // pair work f . v_ij
   {
     const double f[3] = {1.0, -2.0, 0.5}, v[3] = {4.0, 1.0, 2.0};
