@@ -575,3 +575,19 @@ def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck)
     assert hg_noise[0] > 1e-6, hg_noise
     for net, scale, name in ((hg_lin[1], hg_lin[2], "linear"), (hg_noise[1], hg_noise[2], "noise")):
         assert abs(net) < 1e-10 * scale, (name, net, scale)
+
+
+@pytest.mark.parametrize("scheme", ["dsph", "dsph_contact"])
+def test_hourglass_same_on_more_ranks_newton_off_and_threads(run_deck, scheme):
+    """The hourglass term needs each neighbour's L (forward communication, with B for the
+    default's corrected force, alone for the contact interface): 1 rank, 2 ranks, newton
+    off and the OMP variant give the same trajectories, and the term does act."""
+    hg = {"scheme": scheme, "pairx": "hourglass 0.5"}
+    one = _dump(run_deck, f"hg1{scheme}", 1, extra_vars=hg)
+    two = _dump(run_deck, f"hg2{scheme}", 2, extra_vars=hg)
+    off = _dump(run_deck, f"hgoff{scheme}", 2, extra_vars=hg, pre="newton off\n")
+    omp = _dump(run_deck, f"hgomp{scheme}", 1, extra_vars=hg, pre="package omp 2\nsuffix omp\n")
+    for other in (two, off, omp):
+        _assert_same(one, other, 1e-9)
+    plain = _dump(run_deck, f"hg0{scheme}", 1, extra_vars={"scheme": scheme})
+    assert np.max(np.abs(plain["vx"] - one["vx"])) > 1e-4
