@@ -343,6 +343,8 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
     ("pair_style sph/solid density_correction diagonal\n",
      ["Pair sph/solid", "density_correction 'diagonal' unknown", "matrix or trace"]),
     ("pair_style sph/solid bmax 0.5\n", ["Pair sph/solid", "bmax must be >= 1"]),
+    ("pair_style sph/solid density sum\n", ["Pair sph/solid", "density 'sum' unknown",
+                                             "continuity or summation or interface_summation"]),
     ("pair_style sph/solid hourglass -1\n", ["Pair sph/solid", "hourglass needs a coefficient >= 0, got -1"]),
     ("pair_style sph/solid hourglass\n", ["Pair sph/solid", "keyword hourglass needs"]),
     ("pair_style sph/solid momentum_correction maybe\n",
@@ -577,17 +579,73 @@ def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck)
         assert abs(net) < 1e-10 * scale, (name, net, scale)
 
 
-@pytest.mark.parametrize("scheme", ["dsph", "dsph_contact"])
-def test_hourglass_same_on_more_ranks_newton_off_and_threads(run_deck, scheme):
+@pytest.mark.parametrize("scheme,pairx", [("dsph", "hourglass 0.5"), ("dsph_contact", "hourglass 0.5"),
+                                          ("dsph", "density interface_summation")])
+def test_hourglass_and_interface_summation_same_on_more_ranks_newton_off_and_threads(run_deck, scheme, pairx):
     """The hourglass term needs each neighbour's L (forward communication, with B for the
-    default's corrected force, alone for the contact interface): 1 rank, 2 ranks, newton
-    off and the OMP variant give the same trajectories, and the term does act."""
-    hg = {"scheme": scheme, "pairx": "hourglass 0.5"}
-    one = _dump(run_deck, f"hg1{scheme}", 1, extra_vars=hg)
-    two = _dump(run_deck, f"hg2{scheme}", 2, extra_vars=hg)
-    off = _dump(run_deck, f"hgoff{scheme}", 2, extra_vars=hg, pre="newton off\n")
-    omp = _dump(run_deck, f"hgomp{scheme}", 1, extra_vars=hg, pre="package omp 2\nsuffix omp\n")
+    default's corrected force, alone for the contact interface), the interface summation
+    the foreign neighbours' volumes: 1 rank, 2 ranks, newton off and the OMP variant give
+    the same trajectories, and the option does act."""
+    hg = {"scheme": scheme, "pairx": pairx}
+    tag = f"{scheme}{len(pairx)}"
+    one = _dump(run_deck, f"hg1{tag}", 1, extra_vars=hg)
+    two = _dump(run_deck, f"hg2{tag}", 2, extra_vars=hg)
+    off = _dump(run_deck, f"hgoff{tag}", 2, extra_vars=hg, pre="newton off\n")
+    omp = _dump(run_deck, f"hgomp{tag}", 1, extra_vars=hg, pre="package omp 2\nsuffix omp\n")
     for other in (two, off, omp):
         _assert_same(one, other, 1e-9)
-    plain = _dump(run_deck, f"hg0{scheme}", 1, extra_vars={"scheme": scheme})
+    plain = _dump(run_deck, f"hg0{tag}", 1, extra_vars={"scheme": scheme})
     assert np.max(np.abs(plain["vx"] - one["vx"])) > 1e-4
+
+
+# two bodies at rest on one square lattice, densities 1 and 3 (masses 1 and 3 per site):
+# the density of the first force evaluation (run 0) from the kernel sums
+TWO_DENSITIES = """
+units lj
+dimension 2
+boundary p p p
+atom_style sph
+atom_modify map array
+lattice sq 1.0
+region box block 0 20 0 6 -0.5 0.5
+create_box 2 box
+create_atoms 1 box
+region right block 10 20 INF INF INF INF
+set region right type 2
+pair_style sph/solid {keywords}
+pair_coeff 1 1 rho0 1.0 h 1.3 eos linear 1.0
+pair_coeff 2 2 rho0 3.0 h 1.3 eos linear 1.0
+mass 1 1.0
+mass 2 3.0
+set type 1 sph/rho 1.0
+set type 2 sph/rho 3.0
+fix integrate all sph/solid
+compute rho all property/atom rho
+run 0
+write_dump all custom rho.dump id type x c_rho modify sort id format float %.17g
+"""
+
+
+def test_interface_summation_keeps_each_side_its_own_density(run_deck):
+    """density interface_summation: a neighbour of the other body counts with its volume
+    filled with the atom's own density.  At rest on one lattice every atom of a body then
+    gets the density of that body's interior, up to the lattice sum S = sum V W (the
+    relative spread is f (S - 1)/(1 - f), f the foreign volume fraction; measured 1.7e-5,
+    the level -5.3e-5), where the SPH sum smears the 1:3 jump over the kernel (interface
+    atoms +47 % and -16 % off).  Inside a body it is the SPH sum."""
+    out = {}
+    for name, kw in (("iface", "density interface_summation"), ("sph", "density summation scheme density sph")):
+        proc = run_deck(TWO_DENSITIES.format(keywords=kw), name=f"in.twod-{name}")
+        assert proc.returncode == 0, proc.stdout[-3000:]
+        out[name] = read_dump(run_deck.path("rho.dump"))
+    a, b = out["iface"], out["sph"]
+    for t, rho0 in ((1, 1.0), (2, 3.0)):
+        m = a["type"] == t
+        spread = np.max(a["c_rho"][m]) / np.min(a["c_rho"][m]) - 1.0
+        assert spread < 1e-4, (t, spread)
+        assert abs(np.median(a["c_rho"][m]) / rho0 - 1.0) < 1e-3
+        # far from both interfaces (x = 0|20 periodic and x = 10) it is the SPH sum
+        far = m & (np.abs(a["x"] - (5.0 if t == 1 else 15.0)) < 1.5)
+        assert np.allclose(a["c_rho"][far], b["c_rho"][far], rtol=1e-13)
+        smeared = np.max(np.abs(b["c_rho"][m] / rho0 - 1.0))
+        assert smeared > 0.1, (t, smeared)

@@ -91,7 +91,7 @@ PairSPHSolid::~PairSPHSolid()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style sph/solid [density continuity|summation] [scheme Q E]...
+   pair_style sph/solid [density continuity|summation|interface_summation] [scheme Q E]...
      [viscosity alpha beta eta] [hourglass a] [interface paper|contact|riemann]
      [contact_velocity yes|no] [interface_tension yes|no]
      [artificial_stress eps n dp] [momentum standard|volume]
@@ -144,7 +144,7 @@ void PairSPHSolid::settings(int narg, char **arg)
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key == "density") {
-      o.summation = pick({"continuity", "summation"}) == 1;
+      o.density_form = pick({"continuity", "summation", "interface_summation"});
       iarg += 2;
     } else if (key == "scheme") {
       need(3, "a quantity (density, strain, energy) and an estimate (sph, cspm, dsph)");
@@ -198,7 +198,7 @@ void PairSPHSolid::settings(int narg, char **arg)
                    STYLE, arg[iarg + 1], arg[iarg + 2], arg[iarg + 3]);
       iarg += 4;
     } else if (key == "momentum") {
-      o.volume_form = pick({"standard", "volume"}) == 1;
+      o.momentum_form = pick({"standard", "volume"});
       iarg += 2;
     } else if (key == "momentum_correction") {
       o.momentum_correction = yesno();
@@ -414,7 +414,20 @@ void PairSPHSolid::make_plan()
                "cspm or dsph (it uses its correction matrix); got scheme strain sph",
                STYLE);
   p.any_contact = rule_.any_contact() || p.failure;
-  p.continuity = !o.summation;
+  // the density: as given, or (auto) the interface-aware summation for a scene of ideal
+  // gases with the riemann interface and the DSPH density estimate, continuity otherwise
+  bool all_gas = true;
+  for (int i = 1; i <= atom->ntypes; ++i)
+    all_gas = all_gas && materials_[i].eos.kind == SPHDSPH::EquationOfState::IDEAL_GAS &&
+        materials_[i].strength.kind == SPHDSPH::Strength::NONE;
+  const bool gas_default = riemann && all_gas && o.density == EST_DSPH;
+  const int form = o.density_form >= 0 ? o.density_form : gas_default ? 2 : 0;
+  p.summation = form >= 1;
+  p.interface_summation = form == 2;
+  // the momentum form: as given, or (auto) the standard form sigma/rho^2 that pairs with a
+  // summation density for the gas scene above, the volume form otherwise
+  p.volume_form = o.momentum_form >= 0 ? o.momentum_form == 1 : !(gas_default && form == 2);
+  p.continuity = !p.summation;
   p.sph_rho = p.continuity && o.density == EST_SPH;
   p.sph_energy = o.energy == EST_SPH;
   p.viscosity = o.alpha > 0.0 || o.beta > 0.0;
@@ -423,7 +436,7 @@ void PairSPHSolid::make_plan()
   // no strength, no artificial stress, an SPH (or summation) density and the SPH
   // energy form: nothing needs the velocity gradient, every term is a pair sum
   p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.hourglass &&
-      (o.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
+      (p.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
   const bool dens = p.continuity;
   const bool estimate_energy = p.energy;
   p.need_cspm = o.strain == EST_CSPM || (dens && o.density == EST_CSPM) ||
@@ -533,7 +546,7 @@ void PairSPHSolid::compute(int eflag, int vflag)
     atoms_.mass[i] = rmass ? rmass[i] : mass[type[i]];
     atoms_.imass[i] = 1.0 / atoms_.mass[i];
   }
-  if (opt_.summation) {
+  if (plan_.summation) {
     for (int i = 0; i < nall; ++i) atoms_.volume[i] = atoms_.mass[i] / rho[i];
     clear_sums(S_NDENSITY);
     run_pass(density_fn_, inum);

@@ -31,13 +31,14 @@ class PairSPHSolid : public Pair {
 
   // the keywords of pair_style, as given (defaults in the initialisers)
   struct Options {
-    bool summation = false;    // density summation instead of continuity
+    int density_form = -1;    // -1 auto (as the interface model says), 0 continuity, 1 summation,
+                              // 2 interface_summation
     Estimate density = EST_DSPH, strain = EST_DSPH, energy = EST_SPH;
     double alpha = 0.0, beta = 0.0, eta = 0.1;    // Monaghan viscosity
     double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
-    bool volume_form = true;    // momentum (sigma_i + sigma_j)/(rho_i rho_j), else sigma/rho^2
+    int momentum_form = -1;    // -1 auto, 0 standard sigma/rho^2, 1 volume (sigma_i + sigma_j)/(rho_i rho_j)
     double astress_eps = 0.0, astress_dp = 0.0;    // artificial stress
     int astress_n = 4;
     int momentum_correction = -1;    // -1: as the interface model says
@@ -52,6 +53,9 @@ class PairSPHSolid : public Pair {
   struct Plan {
     int dim = 3;
     bool continuity = true, sph_rho = false;    // SPH continuity sum in the gradient pass
+    bool summation = false;              // rho from a kernel sum at each force evaluation
+    bool volume_form = true;             // momentum: volume form, else standard
+    bool interface_summation = false;    // ... SPH sum, foreign neighbours filled with own density
     bool energy = false, sph_energy = true;      // integrate e; SPH (pair) energy form
     bool strength = false, yields = false;
     bool viscosity = false, astress = false;
@@ -91,7 +95,7 @@ class PairSPHSolid : public Pair {
 
   // used by fix sph/solid, fix sph/solid/dt and compute sph/solid/atom
   const SPHDSPH::Material &material(int type) const { return materials_[type]; }
-  bool density_summation() const { return opt_.summation; }
+  bool density_summation() const { return plan_.summation; }
   // continuity in the form drho/dt = -rho div v (CSPM, DSPH) rather than the SPH sum
   bool density_rate_proportional() const { return plan_.continuity && !plan_.sph_rho; }
   bool needs_energy() const { return plan_.energy; }

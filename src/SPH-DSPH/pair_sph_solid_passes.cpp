@@ -39,7 +39,7 @@ void PairSPHSolid::equation_of_state(int from, int to)
   const int *type = atom->type;
   double **state = fix_->state();
   AtomScratch &a = atoms_;
-  const bool volume_form = opt_.volume_form, strength = plan_.strength, astress = plan_.astress;
+  const bool volume_form = plan_.volume_form, strength = plan_.strength, astress = plan_.astress;
   const bool failure = plan_.failure;
   for (int i = from; i < to; ++i) {
     const Material &mat = materials_[type[i]];
@@ -199,6 +199,11 @@ void PairSPHSolid::pack_fluid_atoms(int from, int to)
      SPH  rho_i = sum_j m_j W_ij
      CSPM rho_i = sum_j m_j W_ij / sum_j V_j W_ij
      DSPH the CSPM form over the same side only
+   interface_summation (whatever the estimate): the SPH sum in which a
+   neighbour of another side contributes its volume filled with i's own
+   density, rho_i = sum_same m_j W_ij + rho_i sum_foreign V_j W_ij:
+     rho_i = sum_same m_j W_ij / (1 - sum_foreign V_j W_ij)
+   (S_MW holds the same-side mass sum, S_VW the foreign volume sum)
    density_sums: the pair sums (i and, with a half list, j); density_finish:
    the self term and the quotient, on owned atoms
 ------------------------------------------------------------------------- */
@@ -216,6 +221,7 @@ template <int D, bool HALF> void PairSPHSolid::density_sums(int iifrom, int iito
   double *sums = sums_;
   const int stride = sums_width_;
   const Estimate est = opt_.density;
+  const bool split = plan_.interface_summation;
   const double *mass = atoms_.mass, *volume = atoms_.volume;
 
   for (int ii = iifrom; ii < iito; ++ii) {
@@ -235,6 +241,17 @@ template <int D, bool HALF> void PairSPHSolid::density_sums(int iifrom, int iito
         rsq += d * d;
       }
       if (rsq >= cutsqi[jtype]) continue;
+      if (split) {
+        // same side: mass; other side: volume (to be filled with the own density)
+        const double w = kern[jtype].value(std::sqrt(rsq));
+        const int slot = same[jtype] ? S_MW : S_VW;
+        if (same[jtype])
+          mw += mass[j] * w;
+        else
+          vw += volume[j] * w;
+        if (HALF && (newton || j < nlocal)) sums[(size_t) j * stride + slot] += (same[jtype] ? mi : vi) * w;
+        continue;
+      }
       if (!InterfaceRule::in_estimate(est, same[jtype])) continue;
       const double w = kern[jtype].value(std::sqrt(rsq));
       mw += mass[j] * w;
@@ -256,10 +273,18 @@ void PairSPHSolid::density_finish(int iifrom, int iito)
   const int ntp1 = atom->ntypes + 1;
   const int *ilist = list->ilist;
   const bool sph = opt_.density == EST_SPH;
+  const bool split = plan_.interface_summation;
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
     const double w0 = kernels_[(size_t) type[i] * (ntp1 + 1)].value(0.0);
     const double mw = sums_row(i)[S_MW] + atoms_.mass[i] * w0;
+    if (split) {
+      // the foreign volume fraction is below 1 - V_i W(0) for any partition of unity;
+      // bound it there so that an atom alone among foreign ones keeps a finite density
+      const double fill = std::max(1.0 - sums_row(i)[S_VW], atoms_.volume[i] * w0);
+      rho[i] = mw / fill;
+      continue;
+    }
     const double vw = sums_row(i)[S_VW] + atoms_.volume[i] * w0;
     rho[i] = sph ? mw : mw / vw;
   }
@@ -298,7 +323,7 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
   char *pair_contact = pair_contact_.data();
   const SolidAtom *rec = solid_atoms_.data();
   const bool sph_rho = plan_.sph_rho, contact = plan_.contact, riemann = plan_.riemann;
-  const bool volume_form = opt_.volume_form, failure = plan_.failure;
+  const bool volume_form = plan_.volume_form, failure = plan_.failure;
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
