@@ -343,6 +343,10 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
     ("pair_style sph/solid density_correction diagonal\n",
      ["Pair sph/solid", "density_correction 'diagonal' unknown", "matrix or trace"]),
     ("pair_style sph/solid bmax 0.5\n", ["Pair sph/solid", "bmax must be >= 1"]),
+    ("pair_style sph/solid reconstruction maybe\n", ["Pair sph/solid", "reconstruction 'maybe' unknown"]),
+    ("pair_style sph/solid interface contact reconstruction yes\n"
+     "pair_coeff * * rho0 1 h 0.0012 eos linear 1\nfix i all sph/solid\nrun 0\n",
+     ["Pair sph/solid", "reconstruction yes needs interface riemann"]),
     ("pair_style sph/solid density sum\n", ["Pair sph/solid", "density 'sum' unknown",
                                              "continuity or summation or interface_summation"]),
     ("pair_style sph/solid hourglass -1\n", ["Pair sph/solid", "hourglass needs a coefficient >= 0, got -1"]),

@@ -120,7 +120,8 @@ FixSPHSolid::FixSPHSolid(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 2;
   extvector = 0;
   global_freq = 1;
-  comm_forward = 11;    // S, the damage (failure), rho and the predicted velocity
+  comm_forward = 20;    // S, the damage (failure), rho and the predicted velocity, or S, the
+                        // damage and the last L (the pair's reconstruction)
 
   FixSPHSolid::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -509,7 +510,9 @@ void FixSPHSolid::restore_rates()
 void FixSPHSolid::communicate_stress()
 {
   forward_rho_ = false;
-  comm->forward_comm(this, pair_->has_failure() ? 7 : 6);
+  forward_last_l_ = pair_->reconstructs();
+  comm->forward_comm(this, (pair_->has_failure() ? 7 : 6) + (forward_last_l_ ? 9 : 0));
+  forward_last_l_ = false;
 }
 
 void FixSPHSolid::communicate_state()
@@ -528,6 +531,8 @@ int FixSPHSolid::pack_forward_comm(int n, int *list, double *buf, int, int *)
     const double *st = state_[list[i]];
     for (int k = 0; k < 6; ++k) buf[m++] = st[C_S + k];
     if (damage) buf[m++] = st[C_D];
+    if (forward_last_l_)
+      for (int k = 0; k < 9; ++k) buf[m++] = st[C_LAST_L + k];
     if (forward_rho_) {
       buf[m++] = rho[list[i]];
       for (int k = 0; k < 3; ++k) buf[m++] = st[C_VPRED + k];
@@ -545,6 +550,8 @@ void FixSPHSolid::unpack_forward_comm(int n, int first, double *buf)
     double *st = state_[i];
     for (int k = 0; k < 6; ++k) st[C_S + k] = buf[m++];
     if (damage) st[C_D] = buf[m++];
+    if (forward_last_l_)
+      for (int k = 0; k < 9; ++k) st[C_LAST_L + k] = buf[m++];
     if (forward_rho_) {
       rho[i] = buf[m++];
       for (int k = 0; k < 3; ++k) st[C_VPRED + k] = buf[m++];

@@ -65,6 +65,7 @@ class FixSPHSolid : public Fix {
   bigint rates_step_;    // step at which the saved rates are valid (-1 if none)
   PairSPHSolid *pair_;
   double yield_ratio_last_, yield_ratio_run_;
+  bool forward_last_l_ = false;    // forward comm: with S, the last step's L (reconstruction)
   bool forward_rho_;        // forward comm: S, rho and vpred (communicate_state) or S alone
   bool restore_pending_;    // a carried run: restore the saved rates at its first step
   void plastic_stage(const SPHDSPH::Material &mat, double *st, double rho, double e, double rate);

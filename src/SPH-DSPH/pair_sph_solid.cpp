@@ -95,7 +95,7 @@ PairSPHSolid::~PairSPHSolid()
      [viscosity alpha beta eta] [hourglass a] [interface paper|contact|riemann]
      [contact_velocity yes|no] [interface_tension yes|no]
      [artificial_stress eps n dp] [momentum standard|volume]
-     [momentum_correction yes|no] [bmax b]
+     [momentum_correction yes|no] [reconstruction yes|no] [bmax b]
      [energy auto|yes|no] [dim 1] [rcond r] [amin a] [density_correction matrix|trace]
    (doc/pair_sph_solid.rst)
 ------------------------------------------------------------------------- */
@@ -203,6 +203,9 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else if (key == "momentum_correction") {
       o.momentum_correction = yesno();
       iarg += 2;
+    } else if (key == "reconstruction") {
+      o.reconstruction = yesno();
+      iarg += 2;
     } else if (key == "bmax") {
       need(2, "a value >= 1");
       o.bmax = number(1);
@@ -242,7 +245,7 @@ void PairSPHSolid::settings(int narg, char **arg)
       error->all(FLERR,
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, hourglass, interface, "
                  "contact_velocity, interface_tension, artificial_stress, momentum, "
-                 "momentum_correction, bmax, energy, dim, rcond, amin or density_correction",
+                 "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
     }
   }
@@ -403,6 +406,10 @@ void PairSPHSolid::make_plan()
   if (riemann && !p.contact)
     error->all(FLERR, "{}: interface riemann uses the interface velocity; contact_velocity no "
                "contradicts it", STYLE);
+  p.reconstruct = riemann && o.reconstruction != 0;
+  if (o.reconstruction == 1 && !riemann)
+    error->all(FLERR, "{}: reconstruction yes needs interface riemann (it reconstructs the states of "
+               "its Riemann problem)", STYLE);
   p.strain_contact = p.contact && !riemann;    // riemann: deviatoric rates from the same side
   p.correction = o.momentum_correction >= 0 ? o.momentum_correction == 1 : riemann;
   // riemann: the B of the DSPH estimate with its admitted contact pairs, whatever

@@ -42,6 +42,7 @@ class PairSPHSolid : public Pair {
     double astress_eps = 0.0, astress_dp = 0.0;    // artificial stress
     int astress_n = 4;
     int momentum_correction = -1;    // -1: as the interface model says
+    int reconstruction = -1;    // riemann: states extrapolated to the pair midpoint (-1: yes)
     double bmax = 2.0;
     int energy_mode = -1;    // -1 auto, 0 no, 1 yes
     int dim = 0;             // kernel dimension: 0 = the box dimension
@@ -63,6 +64,7 @@ class PairSPHSolid : public Pair {
     bool clamp = true;              // contact pairs transmit no tension
     bool contact = false;           // contact pairs enter DSPH with an interface velocity
     bool riemann = false;           // ... the acoustic Riemann velocity of pairs in compression
+    bool reconstruct = false;       // ... from the normal velocities extrapolated with the last L
     bool strain_contact = false;    // the strain-rate DSPH estimate takes the contact pairs too
     bool correction = false;        // corrected stress force B grad W
     Estimate correction_of = EST_DSPH;    // the estimate whose B the forces use
@@ -101,6 +103,9 @@ class PairSPHSolid : public Pair {
   bool needs_energy() const { return plan_.energy; }
   bool has_strength() const { return plan_.strength; }
   bool has_failure() const { return plan_.failure; }
+  // the Riemann states are reconstructed with each atom's L of the last step: the fix
+  // communicates it to the ghosts with the stress
+  bool reconstructs() const { return plan_.reconstruct; }
   const double *pressure() const { return atoms_.p; }
   const double *sound_speed() const { return atoms_.c; }
   double smoothing_length(int type) const { return materials_[type].h; }

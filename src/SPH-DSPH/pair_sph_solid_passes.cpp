@@ -324,6 +324,8 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
   const SolidAtom *rec = solid_atoms_.data();
   const bool sph_rho = plan_.sph_rho, contact = plan_.contact, riemann = plan_.riemann;
   const bool volume_form = plan_.volume_form, failure = plan_.failure;
+  // the last step's L of each atom (owned and ghosts) for the riemann reconstruction
+  double **lastl = plan_.reconstruct ? fix_->state() : nullptr;
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
@@ -382,6 +384,12 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
             e[k] = -dx[k] / r;
             ui += vi[k] * e[k];
             uj += aj.v[k] * e[k];
+          }
+          if (lastl) {
+            // each side's normal velocity extrapolated to the pair midpoint with its own
+            // (one-sided) velocity gradient of the last step
+            ui += terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5);
+            uj += terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5);
           }
           const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
           const double scj = volume_form ? 1.0 : aj.rho * aj.rho;

@@ -172,6 +172,20 @@ inline double reconstruction_residual(double vr, const double *li, const double 
   return vr - lin;
 }
 
+// Normal-velocity increment of a linear reconstruction: e . (L d) times f, L^{ab} =
+// dv^a/dx^b row-major 3x3.  With d = x_i - x_j and f = -1/2 it carries u_i = v_i . e
+// from x_i to the pair midpoint, with f = +1/2 it carries u_j there.  The Riemann
+// interface solves its acoustic problem between these midpoint states, so that the
+// smooth part of the velocity field across the pair is not taken for a jump.
+template <int D>
+inline double midpoint_increment(const double *l, const double *e, const double *d, double f)
+{
+  double s = 0.0;
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) s += e[a] * l[3 * a + b] * d[b];
+  return f * s;
+}
+
 // Hourglass (zero-energy mode) viscosity on the reconstruction residual, of either sign:
 //   Pi^hg_ij = -alpha_hg cbar h delta_r / ((r^2 + (eta h)^2) rhobar)
 // entering the pair force like Monaghan's Pi (F_ij = -m_i m_j Pi grad_i W_ij); with

@@ -655,6 +655,33 @@ static void test_pair_terms()
     check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), monaghan_pi(-2.0, rsq, h, eta2, 0.4, 0.0, 10.0, 4.0), 1e-14),
           "hourglass_pi with L = 0 on an approaching pair is Monaghan's linear term");
   }
+  // midpoint reconstruction of the normal velocities: for a linear field v = L x + v0 both
+  // sides reach the same midpoint value, e . v((x_i + x_j)/2)
+  {
+    const double L[9] = {0.3, -1.2, 0.0, 1.2, -0.1, 0.0, 0.0, 0.0, 0.0}, v0[2] = {2.0, -1.0};
+    const double xi[2] = {0.4, -0.7}, xj[2] = {-0.2, 0.5};
+    double dx[2], e[2], r = 0.0, ui = 0.0, uj = 0.0, umid = 0.0;
+    for (int a = 0; a < 2; ++a) {
+      dx[a] = xi[a] - xj[a];
+      r += dx[a] * dx[a];
+    }
+    r = std::sqrt(r);
+    for (int a = 0; a < 2; ++a) e[a] = -dx[a] / r;
+    for (int a = 0; a < 2; ++a) {
+      double vi = v0[a], vj = v0[a], vm = v0[a];
+      for (int b = 0; b < 2; ++b) {
+        vi += L[3 * a + b] * xi[b];
+        vj += L[3 * a + b] * xj[b];
+        vm += L[3 * a + b] * 0.5 * (xi[b] + xj[b]);
+      }
+      ui += vi * e[a];
+      uj += vj * e[a];
+      umid += vm * e[a];
+    }
+    check(close(ui + midpoint_increment<2>(L, e, dx, -0.5), umid, 1e-14) &&
+              close(uj + midpoint_increment<2>(L, e, dx, 0.5), umid, 1e-14),
+          "midpoint_increment reconstructs a linear field from both sides");
+  }
   // pair work f . v_ij
   {
     const double f[3] = {1.0, -2.0, 0.5}, v[3] = {4.0, 1.0, 2.0};
