@@ -561,7 +561,8 @@ void PairSPHSolid::compute(int eflag, int vflag)
     density_finish(0, inum);
     comm->forward_comm(this);
   }
-  if (plan_.strength) fix_->communicate_stress();
+  // the ghosts' deviatoric stress, and their last L for the riemann reconstruction
+  if (plan_.strength || plan_.reconstruct) fix_->communicate_stress();
 
   run_pass(&PairSPHSolid::equation_of_state, nall);
   if (plan_.yields && (fluid_fn_ || update->setupflag)) check_yield_surface();

@@ -387,9 +387,10 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
           }
           if (lastl) {
             // each side's normal velocity extrapolated to the pair midpoint with its own
-            // (one-sided) velocity gradient of the last step
-            ui += terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5);
-            uj += terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5);
+            // (one-sided) velocity gradient of the last step, limited to the jump
+            terms::limited_midpoint_states(
+                ui, uj, terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5),
+                terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5));
           }
           const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
           const double scj = volume_form ? 1.0 : aj.rho * aj.rho;

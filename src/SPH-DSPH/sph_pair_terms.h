@@ -186,6 +186,19 @@ inline double midpoint_increment(const double *l, const double *e, const double 
   return f * s;
 }
 
+// The reconstructed pair states, limited (minmod-like): each side moves towards the
+// other by at most half of the jump u_j - u_i and never away from it, so that the
+// midpoint states stay between u_i and u_j (no new extrema from a noisy gradient, e.g.
+// at a surface where the bounded B scales L) and a smooth monotone field keeps its
+// increments.  di, dj: the increments of midpoint_increment for i (f = -1/2) and j.
+inline void limited_midpoint_states(double &ui, double &uj, double di, double dj)
+{
+  const double half = 0.5 * (uj - ui);
+  const double lo = std::min(0.0, half), hi = std::max(0.0, half);
+  ui += std::min(std::max(di, lo), hi);
+  uj += std::min(std::max(dj, -hi), -lo);
+}
+
 // Hourglass (zero-energy mode) viscosity on the reconstruction residual, of either sign:
 //   Pi^hg_ij = -alpha_hg cbar h delta_r / ((r^2 + (eta h)^2) rhobar)
 // entering the pair force like Monaghan's Pi (F_ij = -m_i m_j Pi grad_i W_ij); with

@@ -682,6 +682,18 @@ static void test_pair_terms()
               close(uj + midpoint_increment<2>(L, e, dx, 0.5), umid, 1e-14),
           "midpoint_increment reconstructs a linear field from both sides");
   }
+  // limited midpoint states: increments towards the other side, at most half the jump
+  {
+    double ui = 0.0, uj = 1.0;
+    limited_midpoint_states(ui, uj, 0.4, -0.4);
+    check(ui == 0.4 && uj == 0.6, "limited_midpoint_states keeps a smooth field's increments");
+    ui = 0.0, uj = 1.0;
+    limited_midpoint_states(ui, uj, 0.8, 0.3);
+    check(ui == 0.5 && uj == 1.0, "limited_midpoint_states: overshoot cut at half the jump, no step away");
+    ui = 2.0, uj = -2.0;
+    limited_midpoint_states(ui, uj, -0.5, 5.0);
+    check(ui == 1.5 && uj == 0.0, "limited_midpoint_states, a decreasing jump");
+  }
   // pair work f . v_ij
   {
     const double f[3] = {1.0, -2.0, 0.5}, v[3] = {4.0, 1.0, 2.0};

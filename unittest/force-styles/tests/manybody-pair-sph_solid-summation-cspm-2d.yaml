@@ -1,7 +1,7 @@
 ---
 lammps_version: 4 Jul 2026
 tags: SPH-DSPH
-date_generated: Wed Dec 16 06:08:38 2026
+date_generated: Wed Dec 16 10:36:33 2026
 epsilon: 1e-13
 skip_tests: omp plain single
 prerequisites: |
