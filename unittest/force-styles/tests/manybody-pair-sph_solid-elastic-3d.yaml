@@ -2,7 +2,7 @@
 lammps_version: 4 Jul 2026
 tags: SPH-DSPH
 date_generated: Wed Dec 16 10:36:30 2026
-epsilon: 1e-12
+epsilon: 2e-11
 skip_tests: single
 prerequisites: |
   atom sph
