@@ -92,7 +92,7 @@ def test_unstable_run_stops_with_a_guard_rail(tmp_path):
     run = _run(tmp_path, "rubber-rings", "dsph_contact", dx="0.002", every="1", tend="0.012", astress="")
     assert not run.completed
     assert "ERROR" in run.error and ("rhomin" in run.error or "dtmin" in run.error
-                                     or "moved" in run.error), run.error
+                                     or "moved" in run.error or "energy/growth" in run.error), run.error
     assert "Segmentation" not in run.error
 
 
