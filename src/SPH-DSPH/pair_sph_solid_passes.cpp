@@ -241,24 +241,20 @@ template <int D, bool HALF> void PairSPHSolid::density_sums(int iifrom, int iito
         rsq += d * d;
       }
       if (rsq >= cutsqi[jtype]) continue;
-      if (split) {
-        // same side: mass; other side: volume (to be filled with the own density)
-        const double w = kern[jtype].value(std::sqrt(rsq));
-        const int slot = same[jtype] ? S_MW : S_VW;
-        if (same[jtype])
-          mw += mass[j] * w;
-        else
-          vw += volume[j] * w;
-        if (HALF && (newton || j < nlocal)) sums[(size_t) j * stride + slot] += (same[jtype] ? mi : vi) * w;
-        continue;
-      }
-      if (!InterfaceRule::in_estimate(est, same[jtype])) continue;
+      // interface summation: the same side's masses, the other side's volumes (to be
+      // filled with the own density); otherwise both sums over the estimate's pairs
+      const bool take_mass = split ? same[jtype] : InterfaceRule::in_estimate(est, same[jtype]);
+      const bool take_volume = split ? !same[jtype] : take_mass;
+      if (!take_mass && !take_volume) continue;
       const double w = kern[jtype].value(std::sqrt(rsq));
-      mw += mass[j] * w;
-      vw += volume[j] * w;
-      if (HALF && (newton || j < nlocal)) {
-        sums[(size_t) j * stride + S_MW] += mi * w;
-        sums[(size_t) j * stride + S_VW] += vi * w;
+      const bool jsum = HALF && (newton || j < nlocal);
+      if (take_mass) {
+        mw += mass[j] * w;
+        if (jsum) sums[(size_t) j * stride + S_MW] += mi * w;
+      }
+      if (take_volume) {
+        vw += volume[j] * w;
+        if (jsum) sums[(size_t) j * stride + S_VW] += vi * w;
       }
     }
     sums[(size_t) i * stride + S_MW] += mw;

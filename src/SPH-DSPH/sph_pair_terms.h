@@ -155,6 +155,15 @@ inline double monaghan_pi(double vr, double rsq, double h, double eta2, double a
   return h * vm * (beta * h * vm - alpha * cbar * q) / (q * q * rhobar);
 }
 
+// a . L b for a velocity gradient L^{ab} = dv^a/dx^b stored row-major 3x3
+template <int D> inline double bilinear(const double *l, const double *a, const double *b)
+{
+  double s = 0.0;
+  for (int p = 0; p < D; ++p)
+    for (int q = 0; q < D; ++q) s += a[p] * l[3 * p + q] * b[q];
+  return s;
+}
+
 // Linear-reconstruction residual of a pair (the velocity jump that a linear field with
 // the two atoms' velocity gradients does not explain), times r:
 //   delta_r = (v_ij - 1/2 (L_i + L_j) x_ij) . x_ij,   x_ij = x_i - x_j, v_ij = v_i - v_j,
@@ -166,10 +175,7 @@ template <int D>
 inline double reconstruction_residual(double vr, const double *li, const double *lj,
                                       const double *dx)
 {
-  double lin = 0.0;
-  for (int a = 0; a < D; ++a)
-    for (int b = 0; b < D; ++b) lin += dx[a] * 0.5 * (li[3 * a + b] + lj[3 * a + b]) * dx[b];
-  return vr - lin;
+  return vr - 0.5 * (bilinear<D>(li, dx, dx) + bilinear<D>(lj, dx, dx));
 }
 
 // Normal-velocity increment of a linear reconstruction: e . (L d) times f, L^{ab} =
@@ -180,10 +186,7 @@ inline double reconstruction_residual(double vr, const double *li, const double 
 template <int D>
 inline double midpoint_increment(const double *l, const double *e, const double *d, double f)
 {
-  double s = 0.0;
-  for (int a = 0; a < D; ++a)
-    for (int b = 0; b < D; ++b) s += e[a] * l[3 * a + b] * d[b];
-  return f * s;
+  return f * bilinear<D>(l, e, d);
 }
 
 // The reconstructed pair states, limited (minmod-like): each side moves towards the
