@@ -99,6 +99,14 @@ def test_separating_blocks_dsph_no_spurious_stress(quick):
     assert by["SPH"].history["error"] and max(by["SPH"].history["error"]) > 0.5
 
 
+def _assert_gas_default_against_summation(rows, problem: str, resolutions) -> None:
+    for n in resolutions:
+        by = _by(rows, problem, n)
+        default, summ = by["DSPH (Riemann interface, defaults)"], by["SPH summation (paper)"]
+        assert default.errors["L1_rho_contact"] < summ.errors["L1_rho_contact"], (problem, n)
+        assert default.errors["L1_rho"] < 1.1 * summ.errors["L1_rho"], (problem, n)
+
+
 def test_shock_tube_against_exact_riemann_solution(quick):
     rows = quick[1]
     by = _by(rows, "shock-tube", 400)
@@ -108,21 +116,14 @@ def test_shock_tube_against_exact_riemann_solution(quick):
         assert by[scheme].errors["L1_rho"] < 0.02 and by[scheme].errors["L1_p"] < 0.02
     assert not by["SPH (paper)"].completed          # continuity density: rho < 0 at the 4:1 jump
     assert "rho" in by["SPH (paper)"].note
-    # the default for a gas (interface summation, standard momentum form): closer to the
-    # exact density within 0.05 of the contact than SPH summation (measured 8.4e-3
-    # against 1.41e-2 at 400 particles, 2.8e-3 against 3.5e-3 at 1600), and over the
-    # whole tube within 1.3x at 400 (1.26x: the free ends' summation deficit) and 1.0x at
-    # 1600 (measured 0.95x)
-    default, summ = by["DSPH (Riemann interface, defaults)"], by["SPH summation (paper)"]
-    assert default.errors["L1_rho_contact"] < summ.errors["L1_rho_contact"]
-    assert default.errors["L1_rho"] < 1.3 * summ.errors["L1_rho"]
-    fine = _by(rows, "shock-tube", 1600)
-    fdefault, fsumm = fine["DSPH (Riemann interface, defaults)"], fine["SPH summation (paper)"]
-    assert fdefault.errors["L1_rho_contact"] < fsumm.errors["L1_rho_contact"]
-    assert fdefault.errors["L1_rho"] < 1.0 * fsumm.errors["L1_rho"]
+    # the default for a gas (interface summation, standard momentum form), issue targets:
+    # closer to the exact density within 0.05 of the contact than SPH summation, and over
+    # the whole tube within 1.1x of it, at every resolution (measured with the ends held
+    # over 4h: contact 8.4e-3 against 1.41e-2 at 400 particles; whole tube 0.95x / 0.97x /
+    # 0.96x / 0.95x at 400 / 800 / 1200 / 1600)
+    _assert_gas_default_against_summation(rows, "shock-tube", (400, 800, 1200, 1600))
     # error history against simulated time (10 frames of the finest run, each against the
-    # exact solution at its own time): measured 0.0044 .. 0.0090 (SPH summation), 0.0073 ..
-    # 0.0105 (DSPH paper interface) at 400 particles; at 1600 below those
+    # exact solution at its own time): below 0.02 for both schemes at 1600 particles
     finest = _by(rows, "shock-tube", 1600)
     for scheme in ("SPH summation (paper)", "DSPH (paper interface)"):
         hist = finest[scheme].history
@@ -131,7 +132,7 @@ def test_shock_tube_against_exact_riemann_solution(quick):
         assert max(hist["error"]) < 0.02, (scheme, hist["error"])
         assert hist["error"][-1] == pytest.approx(finest[scheme].errors["L1_rho"], rel=1e-9)
     # the smeared shock and contact widen: the SPH summation error grows from t = 0.02 to 0.2
-    # (measured at 1600 particles: 0.00180 to 0.00201; at 400: 0.0044 to 0.0090)
+    # (measured at 1600 particles: 0.00180 to 0.00201)
     hist = finest["SPH summation (paper)"].history
     assert hist["error"][-1] > 1.05 * hist["error"][0]
 
@@ -140,15 +141,15 @@ def test_sod_shock_tube_against_exact_riemann_solution(quick):
     p, u = star_state(State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), 1.4)
     assert p == pytest.approx(0.30313, abs=1e-5) and u == pytest.approx(0.92745, abs=1e-5)
     by = _by(quick[1], "sod", 720)
-    # 720 particles, t = 0.2; measured L1 rho 0.0088 (SPH summation), 0.0121 (the defaults)
+    # 720 particles, t = 0.2; measured L1 rho 0.0075 (SPH summation), 0.0074 (the defaults)
     default = "DSPH (Riemann interface, defaults)"
-    for scheme, bound in (("SPH summation (paper)", 0.012), (default, 0.016)):
+    for scheme in ("SPH summation (paper)", default):
         assert by[scheme].completed, by[scheme].note
-        assert by[scheme].errors["L1_rho"] < bound, (scheme, by[scheme].errors)
+        assert by[scheme].errors["L1_rho"] < 0.012, (scheme, by[scheme].errors)
         assert by[scheme].errors["L1_p"] < 0.02, (scheme, by[scheme].errors)
-    # at the contact the default is closer to the exact density than SPH summation
-    # (measured 0.010 vs 0.022)
-    assert by[default].errors["L1_rho_contact"] < by["SPH summation (paper)"].errors["L1_rho_contact"]
+    # the issue's targets at every resolution (measured: contact 1.00e-2 against 2.19e-2
+    # at 720; whole tube 0.99x / 0.98x / 1.02x / 1.00x at 720 / 1440 / 2160 / 2880)
+    _assert_gas_default_against_summation(quick[1], "sod", (720, 1440, 2160, 2880))
     assert not by["SPH (paper)"].completed          # rho < 0 at the 8:1 density jump
 
 

@@ -50,10 +50,10 @@ def _bars(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from .report import main, refresh_bars
+    from .report import main, refresh
 
-    if args.bars_only:
-        print(f"Report: {refresh_bars(repo_root())}")
+    if args.only:
+        print(f"Report: {refresh(repo_root(), args.only)}")
         return 0
     print(f"Report: {main(repo_root(), quick=args.quick, dt_series=args.dt_series)}")
     return 0
@@ -123,6 +123,12 @@ def _fragments(args: argparse.Namespace) -> int:
     return job(args)
 
 
+def _shock_tube(args: argparse.Namespace) -> int:
+    from .shock_tube import job
+
+    return job(args)
+
+
 def _spinning_disk(args: argparse.Namespace) -> int:
     from .spinning_disk import job
 
@@ -175,6 +181,8 @@ JOBS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[
                    "(examples/jc-tension)", _options("jc_tension"), _jc_tension),
     "fragments": ("brittle-rod fragment sizes at two strain rates against Grady's prediction (examples/brittle-rod)",
                   _options("fragments"), _fragments),
+    "shock-tube": ("the Liu & Liu and Sod shock tubes against the exact Riemann solution, default and SPH "
+                   "summation (examples/shock-tube)", _options("shock_tube"), _shock_tube),
     "spinning-disk": ("energy and angular momentum of a free spinning elastic disk, per scheme, with resolution and "
                       "time-step series (examples/spinning-disk)", _options("spinning_disk"), _spinning_disk),
     "bench": ("particle-steps per second against LAMMPS's own SPH styles (bench/results.json)",

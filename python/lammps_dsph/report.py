@@ -265,24 +265,43 @@ def main(root: str, quick: bool = False, dt_series: bool = False, folder: str | 
     return write(rows, folder, quick, progress.elapsed(), made, info)
 
 
-def refresh_bars(root: str, folder: str | None = None, progress: Progress | None = None) -> str:
-    """Run the bar problems again (full profile) and rewrite the report in ``folder`` with
-    them, keeping the other problems' rows (results.json) and the other sections
-    (index.md) as they are: for a change of the bars' exact answer or scheme."""
+def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
+    """The rows of one group of problems (full profile), run again."""
+    if group == "bars":
+        progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
+        deck = os.path.join(root, "examples", "bars", "in.bars")
+        return [row for target in ("steel", "aluminium")
+                for row in pb.bar_problem(deck, FULL.bars, target, progress, peer_root=root,
+                                          peer_resolutions=FULL.bars_peer)]
+    progress.plan(pb.shock_costs(FULL.shock, pb.LIU) + pb.shock_costs(FULL.sod, pb.SOD))
+    deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
+    return (pb.shock_problem(deck, FULL.shock, progress, pb.LIU)
+            + pb.shock_problem(deck, FULL.sod, progress, pb.SOD))
+
+
+# the groups of problems ``refresh`` can run again, and the problems of each
+REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
+    "bars": lambda problem: problem.startswith("bars-"),
+    "shock-tubes": lambda problem: problem in ("shock-tube", "sod"),
+}
+
+
+def refresh(root: str, group: str, folder: str | None = None, progress: Progress | None = None) -> str:
+    """Run one group of problems again (``REFRESH_GROUPS``, full profile) and rewrite the
+    report in ``folder`` with them, keeping the other problems' rows (results.json) and
+    the other sections (index.md) as they are: for a change of one problem's deck, exact
+    answer or scheme."""
+    if group not in REFRESH_GROUPS:
+        raise ValueError(f"report refresh: unknown group {group!r}; expected one of {sorted(REFRESH_GROUPS)}")
     folder = folder or os.path.join(root, "report")
     with open(os.path.join(folder, "results.json")) as fh:
         old = json.load(fh)
     with open(os.path.join(folder, "index.md")) as fh:
         text = fh.read()
-    kept = [Row(**r) for r in old["rows"] if not r["problem"].startswith("bars-")]
-    progress = progress or Progress("report bars")
-    progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
-    deck = os.path.join(root, "examples", "bars", "in.bars")
-    bars = [row for target in ("steel", "aluminium")
-            for row in pb.bar_problem(deck, FULL.bars, target, progress, peer_root=root,
-                                      peer_resolutions=FULL.bars_peer)]
+    kept = [Row(**r) for r in old["rows"] if not REFRESH_GROUPS[group](r["problem"])]
+    fresh = _refreshed_rows(root, group, progress or Progress(f"report {group}"))
     order = [spec.name for spec in PROBLEMS]
-    rows = sorted(kept + bars, key=lambda r: order.index(r.problem))
+    rows = sorted(kept + fresh, key=lambda r: order.index(r.problem))
     extra = []
     titles = ("Elastic-plastic piston", "Failure models", "Stability", "Taylor bar")
     for title in titles:
@@ -300,5 +319,5 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="the quick profile (coarse resolutions, a few minutes)")
     parser.add_argument("--dt-series", action="store_true",
                         help="add the time-step series (CFL 0.3, 0.15, 0.075) of the Taylor bar")
-    parser.add_argument("--bars-only", action="store_true",
-                        help="run only the bar problems again and rewrite the report with the rest as it is")
+    parser.add_argument("--only", choices=sorted(REFRESH_GROUPS),
+                        help="run only this group of problems again and rewrite the report with the rest as it is")
