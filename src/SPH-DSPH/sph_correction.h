@@ -176,14 +176,12 @@ inline bool gershgorin_inverse(const double a[D][D], double inv[D][D], double rc
 // times the largest (the neighbourhood is degenerate in that direction),
 // CORRECTION_EMPTY for A = 0 (then B = bmax I); *lmax_b is the largest eigenvalue of B
 // (or, on the fast path, an upper bound on it).
+namespace detail {
+// clipped_inverse from the eigen-decomposition A = V diag(m_kk) V^T
 template <int D>
-inline int clipped_inverse(const double a[D][D], double inv[D][D], double rcond, double bmax,
-                           double *lmax_b)
+inline int clipped_from_eigen(const double m[3][3], const double v[3][3], double inv[D][D],
+                              double rcond, double bmax, double *lmax_b)
 {
-  // fast path inside a body; the eigen-decomposition is needed only near a surface
-  if (detail::gershgorin_inverse<D>(a, inv, rcond, bmax, lmax_b)) return CORRECTION_OK;
-  double m[3][3], v[3][3];
-  detail::symmetric_eigen<D>(a, m, v);
   double lmax = 0.0;
   for (int k = 0; k < D; ++k) lmax = std::fmax(lmax, m[k][k]);
   for (int i = 0; i < D; ++i)
@@ -200,6 +198,18 @@ inline int clipped_inverse(const double a[D][D], double inv[D][D], double rcond,
   }
   *lmax_b = bbig;
   return status;
+}
+}    // namespace detail
+
+template <int D>
+inline int clipped_inverse(const double a[D][D], double inv[D][D], double rcond, double bmax,
+                           double *lmax_b)
+{
+  // fast path inside a body; the eigen-decomposition is needed only near a surface
+  if (detail::gershgorin_inverse<D>(a, inv, rcond, bmax, lmax_b)) return CORRECTION_OK;
+  double m[3][3], v[3][3];
+  detail::symmetric_eigen<D>(a, m, v);
+  return detail::clipped_from_eigen<D>(m, v, inv, rcond, bmax, lmax_b);
 }
 
 // The correction of the corrected stress force, bounded by a uniform scale:
@@ -225,7 +235,9 @@ inline int scaled_inverse(const double a[D][D], double inv[D][D], double rcond, 
     lmin = std::fmin(lmin, m[k][k]);
     lmax = std::fmax(lmax, m[k][k]);
   }
-  if (!(lmax > 0.0) || !(lmin > rcond * lmax)) return clipped_inverse<D>(a, inv, rcond, bmax, lmax_b);
+  // singular: the clipped inverse of the same decomposition
+  if (!(lmax > 0.0) || !(lmin > rcond * lmax))
+    return detail::clipped_from_eigen<D>(m, v, inv, rcond, bmax, lmax_b);
   const double s = std::fmin(1.0, bmax * lmin);
   for (int i = 0; i < D; ++i)
     for (int j = 0; j < D; ++j) {
