@@ -132,7 +132,10 @@ cmake -S "$SRC/cmake" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMPIEXEC_PREFLAGS="--allow-run-as-root;--oversubscribe" >"$CACHE/cmake-intree.log"
 # shellcheck disable=SC2086
 cmake --build "$BUILD" -j"$(nproc)" --target $TARGETS
-# the Python module of this LAMMPS (liblammps.so and the lammps package) into the venv
-cmake --build "$BUILD" --target install-python >"$CACHE/install-python.log" 2>&1 || {
+# the Python module of this LAMMPS (liblammps.so and the lammps package) into the venv,
+# and only there: LAMMPS's installer takes the pip of an activated venv, so a caller's
+# activated project venv (.venv, the pinned wheel) is left out of the environment
+env -u VIRTUAL_ENV PATH="$VENV/bin:$PATH" \
+  cmake --build "$BUILD" --target install-python >"$CACHE/install-python.log" 2>&1 || {
   cat "$CACHE/install-python.log" >&2; exit 1; }
 echo "intree: lmp = $BUILD/lmp, python = $VENV/bin/python, tests: ctest --test-dir $BUILD -L SPH-DSPH"

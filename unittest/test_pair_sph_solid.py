@@ -519,6 +519,63 @@ def test_momentum_correction_does_the_work_of_the_corrected_strain_rate(run_deck
     assert abs(corr[1]) < 1e-12 and abs(corr[2]) < 1e-12
 
 
+# two free, disordered elastic blocks (types 1, 2) 1.5 spacings apart, so that the
+# atoms of the facing surfaces (corners included) have neighbours on the other side,
+# moving apart with random velocities (linear EOS K = 1, G = 0.5); E_el is the strain
+# energy of the stress state, sum V (p^2 / 2K + sigma_vm^2 / 6G)
+TWO_BLOCKS = """units si
+dimension 2
+boundary s s p
+atom_style sph
+atom_modify map array
+lattice sq 1.0 origin 0.5 0.5 0.0
+region box block -2 22 -2 14 -0.5 0.5
+create_box 2 box
+region r1 block 0 9 0 12 INF INF
+region r2 block 10.5 19.5 0 12 INF INF
+create_atoms 1 region r1
+create_atoms 2 region r2
+displace_atoms all random 0.1 0.1 0 4711 units box
+pair_style sph/solid energy yes 
+pair_coeff * * rho0 1.0 h 1.3 eos linear 1.0 strength elastic 0.5
+mass * 1.0
+set group all sph/rho 1.0
+set group all sph/e 0.0
+group b1 type 1
+group b2 type 2
+variable vx atom 0.003*(2*(type-1.5))+0.002*random(-1,1,811)
+variable vy atom 0.002*random(-1,1,812)
+velocity all set v_vx v_vy 0 units box
+fix integrate all sph/solid
+timestep 0.02
+compute cons all sph/solid/conservation
+compute s all sph/solid/atom pressure von_mises
+compute r all property/atom rho
+variable eel atom mass/c_r*(c_s[1]^2/2.0+c_s[2]^2/(6*0.5))
+compute eel all reduce sum v_eel
+thermo_style custom step c_cons[8] c_cons[4] c_cons[5] c_eel
+thermo_modify format float %.10g
+thermo 100
+run 400
+print "RESULT $(c_cons[5]:%.17g) $(c_eel:%.17g) $(c_cons[8]:%.17g)"
+"""
+
+
+def test_riemann_deviatoric_rate_pairs_with_the_forces_next_to_the_other_body(run_deck):
+    """The stress a step loads must be the one whose work the forces book: the internal
+    energy (the pair work, SPH energy form) equals the strain energy of the stress state.
+    Measured after 400 steps: U / E_el - 1 = -1.2e-3 (the same at dt / 2 and at half the
+    amplitude); with the unbounded same-side inverse in the deviatoric rate (the code
+    before) -1.35e-2, the rate of the edge and corner atoms next to the gap being up to
+    1/s times the one the corrected force pairs with."""
+    proc = run_deck(TWO_BLOCKS, name="in.two-blocks")
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    u, e_el, drift = [float(v) for v in [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1].split()[1:]]
+    assert u > 1e-4                       # the blocks vibrate: K turned into strain energy
+    assert abs(u / e_el - 1.0) < 5e-3, (u, e_el)
+    assert abs(drift) < 1e-4, drift       # K + U
+
+
 # a free disordered block whose velocity is v = G x (+ noise): at the set-up force
 # evaluation the stress is 0 (rho = rho0, S = 0), so each atom's de/dt is the heat of the
 # viscosity terms alone

@@ -155,13 +155,33 @@ def test_corrected_momentum_keeps_dsph_stable(tmp_path, case, variables):
         assert st.rings_metrics(run)["ring1_velocity_end"] < 0.0
 
 
-def test_hourglass_viscosity_lets_the_default_complete_the_1mm_rings(tmp_path):
-    # the default stops on the 1 mm rubber rings (measured: rho < 0 at step 7132, the energy
-    # error grown to 38 before); with `hourglass 0.5` (a viscosity on the part of v_ij a
-    # linear field does not explain) the same run completes to t = 12 ms with an energy
-    # error of 4.0e-3 (5.7e-4 with `reconstruction no`).  The walls still crack at the
-    # contact (README): only completion and the energy are asserted.
-    run = _run(tmp_path, "rubber-rings", "dsph", dx="0.001", tend="0.012", astress="",
-               pairx="hourglass 0.5", every="20")
+def test_default_with_hourglass_and_artificial_stress_keeps_the_1mm_rings_whole_and_bouncing(tmp_path):
+    # the 1 mm rubber rings with the default scheme, `hourglass 0.5` and
+    # `artificial_stress 1.0 4 dx` (stability.STRONG_ASTRESS; with Gray et al.'s 0.3 the
+    # walls crack, README): measured to t = 12 ms an energy error of 3.0e-3, both rings
+    # closed around their centre in every frame, and ring 1 leaving at -4.89 m/s
+    # (it approached at +6.95; SPH with artificial stress 0.3: -5.03)
+    run = _run(tmp_path, "rubber-rings", "dsph", dx="0.001", tend="0.012",
+               astress=f"artificial_stress {st.STRONG_ASTRESS:g} 4 0.001", pairx=st.HOURGLASS, every="20")
     assert run.completed, run.error
     assert abs(st.table_row(run)["energy_drift"]) < 1e-2
+    metrics = st.rings_metrics(run)
+    assert metrics["closed_rings_min"] == 2, metrics
+    assert metrics["ring1_velocity_end"] < -4.0, metrics
+
+
+def test_closed_ring_test_tells_a_ring_from_a_cracked_one():
+    # an annulus of particles on a square lattice of spacing 1 (radii 10 and 15), and
+    # the same with a radial slot cut through its wall (3 rows of particles)
+    g = np.arange(-16.0, 16.5, 1.0)
+    x, y = [a.ravel() for a in np.meshgrid(g, g)]
+    r = np.hypot(x, y)
+    ring = (r >= 10.0) & (r <= 15.0)
+    assert st.encloses_its_centre(x[ring], y[ring], 1.2)
+    slot = ring & ~((np.abs(y) < 1.5) & (x > 0))
+    assert not st.encloses_its_centre(x[slot], y[slot], 1.2)
+    # a disordered (jittered by 0.2) or stretched (by 1.15 in y) ring stays closed
+    rng = np.random.default_rng(7)
+    assert st.encloses_its_centre(x[ring] + rng.uniform(-0.2, 0.2, ring.sum()),
+                                  y[ring] + rng.uniform(-0.2, 0.2, ring.sum()), 1.2)
+    assert st.encloses_its_centre(x[ring], 1.15 * y[ring], 1.2)

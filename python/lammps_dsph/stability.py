@@ -117,6 +117,41 @@ def spacing_ratios(frame: Frame, dx: float) -> tuple[float, float]:
     return float(lo), hi
 
 
+def encloses_its_centre(x: np.ndarray, y: np.ndarray, cell: float) -> bool:
+    """True when the particles of a ring-shaped body still close around their centroid:
+    on a grid of the given cell size, the empty cell of the centroid is not reached
+    from outside through 4-connected empty cells.  A ring cracked through its wall (an
+    opening wider than about a cell) is open, whatever its nearest-neighbour spacing."""
+    if len(x) < 3:
+        return False
+    ix = np.floor((x - x.min()) / cell).astype(int) + 1
+    iy = np.floor((y - y.min()) / cell).astype(int) + 1
+    full = np.zeros((ix.max() + 2, iy.max() + 2), dtype=bool)
+    full[ix, iy] = True
+    cx = int(np.floor((x.mean() - x.min()) / cell)) + 1
+    cy = int(np.floor((y.mean() - y.min()) / cell)) + 1
+    if full[cx, cy]:
+        return False
+    outside = np.zeros_like(full)
+    stack = [(0, 0)]
+    outside[0, 0] = True
+    nx, ny = full.shape
+    while stack:
+        i, j = stack.pop()
+        for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if 0 <= a < nx and 0 <= b < ny and not full[a, b] and not outside[a, b]:
+                outside[a, b] = True
+                stack.append((a, b))
+    return not bool(outside[cx, cy])
+
+
+def closed_rings(frame: Frame, dx: float) -> int:
+    """How many of the frame's bodies (atom types) close around their centroid
+    (encloses_its_centre, cell 1.2 dx)."""
+    return sum(encloses_its_centre(frame["x"][frame["type"] == t], frame["y"][frame["type"] == t], 1.2 * dx)
+               for t in np.unique(frame["type"]))
+
+
 def sim_time(run: Run) -> np.ndarray:
     """Simulated time at each history row (the sum of the time steps before it)."""
     return np.cumsum(np.concatenate([[0.0], run.history["dt"][:-1]]))
@@ -219,16 +254,23 @@ def _variants(case: str, labels: dict[str, dict[str, str]], common: dict[str, st
 
 HOURGLASS = "hourglass 0.5"
 HOURGLASS_SCHEMES = ("dsph",)
+# epsilon of the artificial stress that keeps the 1 mm rubber rings whole with the
+# corrected force and the hourglass term (0.3, Gray et al.'s value for SPH, does not;
+# examples/rubber-rings/README.md)
+STRONG_ASTRESS = 1.0
 
 
 def _astress_variants(case: str, dx: float, tend: str) -> list[Variant]:
     """The case without and with artificial stress (epsilon 0.3, n 4, dp = dx); for the
-    default scheme also with the hourglass viscosity (pair_style keyword hourglass)."""
+    default scheme also with the hourglass viscosity (pair_style keyword hourglass), and
+    with it and the artificial stress of epsilon STRONG_ASTRESS."""
     common = {"dx": str(dx), "tend": tend, "every": "1"}
     labels = {"no artificial stress": {"astress": ""},
               "artificial stress": {"astress": f"artificial_stress 0.3 4 {dx}"}}
     runs = _variants(case, labels, common)
     damped = {f"{label}, {HOURGLASS}": {**lv, "pairx": HOURGLASS} for label, lv in labels.items()}
+    damped[f"artificial stress {STRONG_ASTRESS:g}, {HOURGLASS}"] = {
+        "astress": f"artificial_stress {STRONG_ASTRESS:g} 4 {dx}", "pairx": HOURGLASS}
     runs += [v for v in _variants(case, damped, common) if v.scheme in HOURGLASS_SCHEMES]
     return runs
 
@@ -273,6 +315,10 @@ def rings_metrics(run: Run) -> Metrics:
     if run.history and "v_ring1" in run.history:
         out["ring1_velocity_start"] = float(run.history["v_ring1"][0])
         out["ring1_velocity_end"] = float(run.history["v_ring1"][-1])
+    frames = run.frames + ([run.final] if run.final is not None else [])
+    if frames:
+        # the fewest rings still closed around their centre in any frame (2: both whole)
+        out["closed_rings_min"] = min(closed_rings(f, float(run.variables["dx"])) for f in frames)
     return _spacing_metrics(run, out)
 
 

@@ -572,7 +572,9 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
         if (need_same) {
           int st1 = CORRECTION_OK;
           double bb[D][D], lbs;
-          corrected<D>(g1, a1, opt_.rcond, opt_.amin, 0.0, L[L_DSPH_SAME], bb, &lbs, st1);
+          // with the corrected force, the bounded inverse of its B: the deviatoric rate
+          // and the force's same-side pairs then pair exactly, as away from the interface
+          corrected<D>(g1, a1, opt_.rcond, opt_.amin, bmax, L[L_DSPH_SAME], bb, &lbs, st1);
           if (st1 != CORRECTION_OK) flag |= 2;
         }
         get_ga<D>(s, S::GCON, S::ACON, gc, ac);
