@@ -5,12 +5,12 @@ size), the damage in the named state (output, restart, ranks) and bad input.
 
 Measured with the build of this commit (python -m lammps_dsph.spall / jc_tension /
 fragments write the full series to the examples' results.json):
-  spall, flat flyer (cfl 0.15): first failure at t = 3.142 / 3.086 / 3.053 / 3.030 /
-    3.017 d/c_L (exact 3), x = 0.975 / 0.963 / 0.981 / 0.981 / 0.989 d (exact d) at
-    n = 20 / 40 / 80 / 160 / 320; n = 80, cfl 0.075: 3.052 / 0.981 d.
-  spall, ramp flyer: pull-back 0.779 / 0.779 / 0.860 / 0.905 of the limit (400 MPa)
-    at n = 40 / 80 / 160 / 320 (cfl 0.15); 0.860 / 0.860 / 0.872 at cfl 0.3 / 0.15 /
-    0.075 (n = 160).
+  spall, flat flyer (cfl 0.15): first failure at t = 3.172 / 3.101 / 3.060 / 3.035
+    d/c_L (exact 3), x = 0.975 / 0.950 / 0.975 / 0.981 d (exact d) at n = 20 / 40 / 80 /
+    160 (3.017 / 0.989 d at n = 320 before the bounded same-side rate of 2026-12-16);
+    n = 80, cfl 0.075: 3.060 / 0.969 d.
+  spall, ramp flyer: pull-back 0.74 / 0.81 / 0.87 of the limit (400 MPa) at n = 40 /
+    80 / 160 (cfl 0.15); 0.83 / 0.81 / 0.80 at cfl 0.3 / 0.15 / 0.075 (n = 80).
   jc tension: eps_p at failure 0.2632 / 0.2692 / 0.2741 at ny = 4 / 6 / 10,
     eps_f(1/3) = 0.2820; the same to 4 digits at cfl 0.3 / 0.15 / 0.075.
   brittle rod: mean fragment 3.32 / 1.02 mm at rates 1e3 / 4e3 (4 seeds), predicted
@@ -37,8 +37,8 @@ def test_spall_plane_of_the_symmetric_plate_impact(tmp_path):
     """Flyer d onto target 2d: the tension first reaches the limit at the target's
     midplane (x = d) at t = 3 d/c_L; the same at half the time step.  The smeared
     compressive front against the sharp release of the opening interface puts the
-    first failure a little towards the impact face (x = 0.975 / 0.963 / 0.981 /
-    0.981 / 0.989 d at n = 20 / 40 / 80 / 160 / 320), so n = 80."""
+    first failure a little towards the impact face (x = 0.975 / 0.950 / 0.975 /
+    0.981 d at n = 20 / 40 / 80 / 160), so n = 80."""
     r = measure_run(80, 0.15, workdir=str(tmp_path))
     assert abs(r["t_first_failure"] / 3.0 - 1.0) < 0.03, r
     assert abs(r["x_first_failure"] - 1.0) < 0.03, r
@@ -52,8 +52,8 @@ def test_spall_plane_of_the_symmetric_plate_impact(tmp_path):
 def test_spall_pullback_gives_the_limit_back(tmp_path):
     """Ramp flyer (a linear tail): sigma_s = rho0 c_L du / 2 against the input limit,
     independent of the time step; the spall plane at d sigma_s/(2 sigma_peak).  The
-    pull-back converges from below as the front sharpens (0.78 / 0.78 / 0.86 / 0.91 of
-    the limit at n = 40 / 80 / 160 / 320), so the tolerance is for n = 160 and the error
+    pull-back converges from below as the front sharpens (0.74 / 0.81 / 0.87 of
+    the limit at n = 40 / 80 / 160), so the tolerance is for n = 160 and the error
     must fall from n = 40."""
     coarse = measure_run(40, 0.15, profile="ramp", workdir=str(tmp_path))
     a = measure_run(160, 0.3, profile="ramp", workdir=str(tmp_path))

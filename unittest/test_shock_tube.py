@@ -44,3 +44,5 @@ def test_refresh_names_its_groups(tmp_path):
     assert report.REFRESH_GROUPS["shock-tubes"]("sod") and report.REFRESH_GROUPS["shock-tubes"]("shock-tube")
     assert not report.REFRESH_GROUPS["shock-tubes"]("bars-steel")
     assert report.REFRESH_GROUPS["bars"]("bars-aluminium") and not report.REFRESH_GROUPS["bars"]("sod")
+    # the stability group keeps every problem's rows (it remakes its section only)
+    assert not any(report.REFRESH_GROUPS["stability"](p) for p in ("bars-steel", "sod", "function-tests-1d"))

@@ -279,10 +279,12 @@ def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
             + pb.shock_problem(deck, FULL.sod, progress, pb.SOD))
 
 
-# the groups of problems ``refresh`` can run again, and the problems of each
+# the groups ``refresh`` can run again: the problems of each (rows of results.json), or
+# for "stability" no problem but the report's section of that title
 REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
     "bars": lambda problem: problem.startswith("bars-"),
     "shock-tubes": lambda problem: problem in ("shock-tube", "sod"),
+    "stability": lambda problem: False,
 }
 
 
@@ -293,13 +295,27 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
     answer or scheme."""
     if group not in REFRESH_GROUPS:
         raise ValueError(f"report refresh: unknown group {group!r}; expected one of {sorted(REFRESH_GROUPS)}")
+    # stability: the full profile writes the examples' results.json, figures and logs too
     folder = folder or os.path.join(root, "report")
+    progress = progress or Progress(f"report {group}")
+    remade: dict[str, str] = {}
+    if group == "stability":
+        # the full profile is that of the examples: one evaluation writes both
+        progress.plan(stability.costs(False))
+        start = progress.elapsed()
+        results = stability.evaluate(False, stability.work_dir(), progress)
+        stability.write_examples_from(results)
+        remade["Stability"] = stability.section_from_results(False, results, Path(folder), progress,
+                                                             progress.elapsed() - start)
+        fresh: list[Row] = []
+    else:
+        fresh = _refreshed_rows(root, group, progress)
+    # read after the runs, so that a refresh of another group in the meantime is kept
     with open(os.path.join(folder, "results.json")) as fh:
         old = json.load(fh)
     with open(os.path.join(folder, "index.md")) as fh:
         text = fh.read()
     kept = [Row(**r) for r in old["rows"] if not REFRESH_GROUPS[group](r["problem"])]
-    fresh = _refreshed_rows(root, group, progress or Progress(f"report {group}"))
     order = [spec.name for spec in PROBLEMS]
     rows = sorted(kept + fresh, key=lambda r: order.index(r.problem))
     extra = []
@@ -310,7 +326,7 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
             continue
         nxt = [text.find(f"\n## {t}", start + 1) for t in titles[1:]]
         ends = [e for e in nxt if e > start]
-        extra.append((title, text[start + 1:min(ends) if ends else len(text)]))
+        extra.append((title, remade.get(title, text[start + 1:min(ends) if ends else len(text)])))
     return write(rows, folder, bool(old.get("quick")), float(old.get("elapsed_s", 0.0)), extra,
                  old.get("machine"))
 

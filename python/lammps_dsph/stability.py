@@ -557,14 +557,20 @@ def scheme_sentence() -> str:
 def stability_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str:
     """Run every case x scheme (the caller has planned ``costs(quick)`` into progress),
     write the figures into outdir and return the markdown section "## Stability"."""
-    from .stability_plots import FIGURES, summary_figure
-
-    outdir = pathlib.Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
     start = progress.elapsed()
     with tempfile.TemporaryDirectory(prefix="dsph-stability-") as work:
         # the runs' raw output (dumps, logs) is read into memory and then discarded
         results = evaluate(quick, pathlib.Path(work), progress)
+    return section_from_results(quick, results, outdir, progress, progress.elapsed() - start)
+
+
+def section_from_results(quick: bool, results: dict[str, list[Row]], outdir: pathlib.Path,
+                         progress: Progress, elapsed: float) -> str:
+    """The markdown section "## Stability" of evaluated cases, its figures into outdir."""
+    from .stability_plots import FIGURES, summary_figure
+
+    outdir = pathlib.Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
     rows = [x for v in results.values() for x in v]
     figures = []
     for name, items in results.items():
@@ -575,7 +581,6 @@ def stability_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> 
         except Exception as exc:  # a figure must not hide the table
             progress.note(f"figure {fig.name} failed: {exc}")
     summary_figure(rows, outdir / "stability-energy.png")
-    elapsed = progress.elapsed() - start
     profile = "quick (coarse, short variants)" if quick else "full (the example resolutions)"
     text = ["## Stability", "",
             f"Profile: {profile}; {len(rows)} runs, {elapsed:.0f} s on this machine, one run at a time. "
@@ -599,9 +604,13 @@ def work_dir() -> pathlib.Path:
 def write_examples(progress: Progress, names: Sequence[str] | None = None) -> None:
     """Full profile: each example folder's results.json, figure and reference logs
     (the caller has planned ``costs(False, names)``)."""
+    write_examples_from(evaluate(False, work_dir(), progress, names))
+
+
+def write_examples_from(results: dict[str, list[Row]]) -> None:
+    """Each evaluated case's example folder: results.json, figure and reference logs."""
     from .stability_plots import FIGURES
 
-    results = evaluate(False, work_dir(), progress, names)
     for name, items in results.items():
         folder = examples_dir() / name
         case = CASES[name]
