@@ -298,7 +298,9 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
     # stability: the full profile writes the examples' results.json, figures and logs too
     folder = folder or os.path.join(root, "report")
     progress = progress or Progress(f"report {group}")
-    remade: dict[str, str] = {}
+    from . import failure_report
+    # the failure section reads the failure examples' results.json: always current
+    remade: dict[str, str] = {"Failure models": failure_report.failure_section()}
     if group == "stability":
         # the full profile is that of the examples: one evaluation writes both
         progress.plan(stability.costs(False))
