@@ -295,14 +295,15 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
     answer or scheme."""
     if group not in REFRESH_GROUPS:
         raise ValueError(f"report refresh: unknown group {group!r}; expected one of {sorted(REFRESH_GROUPS)}")
-    # stability: the full profile writes the examples' results.json, figures and logs too
+    from . import failure_report
+
     folder = folder or os.path.join(root, "report")
     progress = progress or Progress(f"report {group}")
-    from . import failure_report
     # the failure section reads the failure examples' results.json: always current
     remade: dict[str, str] = {"Failure models": failure_report.failure_section()}
     if group == "stability":
-        # the full profile is that of the examples: one evaluation writes both
+        # the full profile is that of the examples: one evaluation writes the report's
+        # section and the examples' results.json, figures and logs
         progress.plan(stability.costs(False))
         start = progress.elapsed()
         results = stability.evaluate(False, stability.work_dir(), progress)

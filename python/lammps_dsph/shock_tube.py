@@ -64,6 +64,12 @@ def profiles_figure(finals: dict[tuple[str, str], Frame], path: str) -> None:
     plt.close(fig)
 
 
+def _ratio(mine: dict[str, object], base: dict[str, object], q: str) -> float:
+    a, b = mine[q], base[q]
+    assert isinstance(a, float) and isinstance(b, float)
+    return a / b
+
+
 def run_example(example_dir: str, scales: Sequence[int] = SCALES) -> dict[str, object]:
     """Both tubes, SCHEMES at each scale; results.json, profiles.png and reference/ in
     the example folder."""
@@ -88,16 +94,13 @@ def run_example(example_dir: str, scales: Sequence[int] = SCALES) -> dict[str, o
                     shutil.copy(os.path.join(keep, "log.lammps"),
                                 os.path.join(example_dir, "reference", f"log.{stamp}.shock-tube-dsph.1"))
     shutil.rmtree(keep, ignore_errors=True)
+    done = {(r["problem"], r["scheme"], r["scale"]): r for r in rows if r["completed"]}
     ratios = {}
     for tube in (LIU, SOD):
         for k in scales:
-            base = [r for r in rows if r["problem"] == tube.problem and r["scheme"] == "paper_sph_summation"
-                    and r["scale"] == k and r["completed"]]
-            mine = [r for r in rows if r["problem"] == tube.problem and r["scheme"] == "dsph"
-                    and r["scale"] == k and r["completed"]]
-            if base and mine:
-                ratios[f"{tube.problem}_k{k}"] = {
-                    q: float(mine[0][q]) / float(base[0][q]) for q in ("L1_rho", "L1_rho_contact")}  # type: ignore[arg-type]
+            mine, base = done.get((tube.problem, "dsph", k)), done.get((tube.problem, SCHEMES[0], k))
+            if mine and base:
+                ratios[f"{tube.problem}_k{k}"] = {q: _ratio(mine, base, q) for q in ("L1_rho", "L1_rho_contact")}
     data: dict[str, object] = {"scales": list(scales), "schemes": list(SCHEMES), "runs": rows,
                                "default_over_sph_summation": ratios}
     with open(os.path.join(example_dir, "results.json"), "w") as fh:

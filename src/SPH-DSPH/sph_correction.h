@@ -168,14 +168,6 @@ inline bool gershgorin_inverse(const double a[D][D], double inv[D][D], double rc
 
 }    // namespace detail
 
-// The correction of the corrected momentum (pair sph/solid momentum_correction):
-// B = V diag(min(1/lambda_k, bmax)) V^T for A = V diag(lambda_k) V^T.  Bounded, so
-// that the stiffness the corrected stress terms add is at most bmax^2 times that
-// of the uncorrected sum, and continuous in A (no switch between inverse and
-// fallback).  Returns CORRECTION_PSEUDO when an eigenvalue falls below rcond
-// times the largest (the neighbourhood is degenerate in that direction),
-// CORRECTION_EMPTY for A = 0 (then B = bmax I); *lmax_b is the largest eigenvalue of B
-// (or, on the fast path, an upper bound on it).
 namespace detail {
 // clipped_inverse from the eigen-decomposition A = V diag(m_kk) V^T
 template <int D>
@@ -201,6 +193,14 @@ inline int clipped_from_eigen(const double m[3][3], const double v[3][3], double
 }
 }    // namespace detail
 
+// The correction of the corrected momentum (pair sph/solid momentum_correction):
+// B = V diag(min(1/lambda_k, bmax)) V^T for A = V diag(lambda_k) V^T.  Bounded, so
+// that the stiffness the corrected stress terms add is at most bmax^2 times that
+// of the uncorrected sum, and continuous in A (no switch between inverse and
+// fallback).  Returns CORRECTION_PSEUDO when an eigenvalue falls below rcond
+// times the largest (the neighbourhood is degenerate in that direction),
+// CORRECTION_EMPTY for A = 0 (then B = bmax I); *lmax_b is the largest eigenvalue of B
+// (or, on the fast path, an upper bound on it).
 template <int D>
 inline int clipped_inverse(const double a[D][D], double inv[D][D], double rcond, double bmax,
                            double *lmax_b)
