@@ -135,6 +135,12 @@ def _spinning_disk(args: argparse.Namespace) -> int:
     return job(args)
 
 
+def _time_step_limit(args: argparse.Namespace) -> int:
+    from .time_step_limit import job
+
+    return job(args)
+
+
 def _plugin_dir(args: argparse.Namespace) -> int:
     from .plugin import plugin_dir
 
@@ -185,6 +191,8 @@ JOBS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[
                    "summation (examples/shock-tube)", _options("shock_tube"), _shock_tube),
     "spinning-disk": ("energy and angular momentum of a free spinning elastic disk, per scheme, with resolution and "
                       "time-step series (examples/spinning-disk)", _options("spinning_disk"), _spinning_disk),
+    "time-step-limit": ("the stability limit of the time step against the energy argument of the linearised "
+                        "scheme (examples/time-step-limit)", _options("time_step_limit"), _time_step_limit),
     "bench": ("particle-steps per second against LAMMPS's own SPH styles (bench/results.json)",
               _options("bench"), _bench),
     "schemes": ("list the named schemes of examples/common/in.schemes", _no_options, _schemes),

@@ -1,0 +1,162 @@
+"""The stability limit of the time step of pair sph/solid + fix sph/solid, from the
+energy of the linearised elastic scheme (independent of the C++: numpy only).
+
+Linearised about a stress-free state at rest, the corrected scheme is a linear
+spring network: with L_i = sum_j V_j dwr_ij (v_j - v_i) (x) dx_ij B_i (dx_ij = x_i - x_j,
+dwr = W'(r)/r, B_i = A_i^-1, A_i = -sum_j V_j dwr_ij dx_ij (x) dx_ij) as the map
+G: u -> L, the stress update sigma' = C : sym(L) and the force that does exactly the
+work of it (F = -G^T V sigma, the pair force of the corrected momentum equation),
+
+    M u'' = -K u,    K = G^T diag(V_i C) G,
+
+and its elastic energy is 1/2 sum_i V_i eps_i : C : eps_i.  fix sph/solid advances it
+like Stormer-Verlet (kick-drift-kick, the stress from the mid-step velocity), which
+keeps a positive modified energy, and so stays bounded, exactly when
+
+    omega_max dt < 2,   omega_max^2 = the largest eigenvalue of M^-1 K.
+
+On a lattice, a plane wave u_j = a exp(i k.x_j) gives L = i a (x) g(k) with
+g(k) = B sum_j V_j dwr_j sin(k.dx_j) dx_j, and omega_max = c max_k |g(k)| (the acoustic
+tensor's largest eigenvalue is rho c^2 |g|^2, c the longitudinal sound speed).  Since
+h max_k |g| is close to 1.1 in 1, 2 and 3 dimensions, the sound-speed criterion
+dt = C h / (c lambda_max(B)) of fix sph/solid/dt is stable up to C = 2 / (h max |g|),
+about 1.8 - 1.9 (``lattice_limit``); ``operator_max_frequency`` gives omega_max of any
+particle set, periodic or with free surfaces (where B is the bounded inverse).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+# cubic spline (M4) normalisation s_d h^d, support 2h
+_NORM = {1: 2.0 / 3.0, 2: 10.0 / (7.0 * np.pi), 3: 1.0 / np.pi}
+
+
+def kernel_derivative(r: np.ndarray, h: float, dim: int) -> np.ndarray:
+    """dW/dr of the cubic spline (Monaghan & Lattanzio 1985), support 2h."""
+    q = np.asarray(r, dtype=float) / h
+    inner = -3.0 * q + 2.25 * q * q
+    outer = -0.75 * (2.0 - q) ** 2
+    d = np.where(q < 1.0, inner, np.where(q < 2.0, outer, 0.0))
+    out: np.ndarray = _NORM[dim] / h ** (dim + 1) * d
+    return out
+
+
+@dataclass(frozen=True)
+class LatticeLimit:
+    dim: int
+    h_over_dx: float
+    h_gmax: float                # h max_k |g(k)|
+    k_dx: tuple[float, ...]      # the wave vector of the maximum (units 1/dx)
+    beta_h: float                # h sum_j V_j |W'(r_j)|, the bound |g| <= lambda_max(B) beta
+
+    @property
+    def cfl_limit(self) -> float:
+        """The largest stable C of dt = C h / c (B = A^-1, lambda_max(B) ~ 1 in a lattice)."""
+        return 2.0 / self.h_gmax
+
+
+def _lattice_neighbours(dim: int, h: float) -> np.ndarray:
+    n = int(np.ceil(2.0 * h)) + 1
+    offsets = np.array(list(itertools.product(range(-n, n + 1), repeat=dim)), dtype=float)
+    r = np.linalg.norm(offsets, axis=1)
+    inside: np.ndarray = offsets[(r > 0.0) & (r < 2.0 * h)]
+    return inside
+
+
+def lattice_limit(dim: int, h_over_dx: float, nk: int | None = None) -> LatticeLimit:
+    """max_k |g(k)| over the Brillouin zone of the square (cubic) lattice of spacing 1,
+    on a grid of nk points per axis in [0, pi] (|g| is even in each component)."""
+    if nk is None:
+        nk = {1: 4001, 2: 301, 3: 61}[dim]
+    h = float(h_over_dx)
+    dxs = -_lattice_neighbours(dim, h)          # x_i - x_j with x_i = 0
+    r = np.linalg.norm(dxs, axis=1)
+    w = kernel_derivative(r, h, dim) / r          # V_j = 1
+    a = -(w[:, None, None] * dxs[:, :, None] * dxs[:, None, :]).sum(axis=0)
+    b = np.linalg.inv(a)
+    ks = np.linspace(0.0, np.pi, nk)
+    best, kbest = 0.0, np.zeros(dim)
+    for chunk in _chunks(np.array(list(itertools.product(ks, repeat=dim))), 20000):
+        s = np.sin(chunk @ dxs.T)                  # (nk, nj)
+        g = (s * w[None, :]) @ dxs @ b             # row vector dx^T B (B symmetric)
+        norms = np.linalg.norm(g, axis=1)
+        i = int(np.argmax(norms))
+        if norms[i] > best:
+            best, kbest = float(norms[i]), chunk[i]
+    beta = float(np.abs(kernel_derivative(r, h, dim)).sum())
+    return LatticeLimit(dim, h, best * h, tuple(float(v) for v in kbest), beta * h)
+
+
+def _chunks(a: np.ndarray, size: int) -> Iterator[np.ndarray]:
+    for start in range(0, len(a), size):
+        yield a[start:start + size]
+
+
+def elastic_matrix(dim: int, bulk: float, shear: float) -> np.ndarray:
+    """C on vec(L) (dim^2 components, row-major): sigma = (K - 2G/3) tr(eps) I + 2G eps,
+    eps = sym(L) (plane strain in 2D, as the pair's 3x3 stress with zero zz strain)."""
+    n = dim * dim
+    sym = np.zeros((n, n))
+    for p in range(dim):
+        for q in range(dim):
+            sym[p * dim + q, p * dim + q] += 0.5
+            sym[p * dim + q, q * dim + p] += 0.5
+    lam = bulk - 2.0 * shear / 3.0
+    c = 2.0 * shear * np.eye(n)
+    trace = np.zeros(n)
+    for p in range(dim):
+        trace[p * dim + p] = 1.0
+    c += lam * np.outer(trace, trace)
+    return sym.T @ c @ sym
+
+
+def bounded_inverse(a: np.ndarray, bmax: float | None) -> np.ndarray:
+    """B of the corrected force: A^-1 scaled by s = min(1, bmax lambda_min(A)), so that
+    lambda_max(B) <= bmax (pair sph/solid's bmax; None: the plain inverse)."""
+    inv = np.linalg.inv(a)
+    if bmax is None:
+        return inv
+    return min(1.0, bmax * float(np.linalg.eigvalsh(0.5 * (a + a.T))[0])) * inv
+
+
+def operator_max_frequency(x: np.ndarray, box: np.ndarray | None, mass: np.ndarray,
+                           rho: np.ndarray, h: float, bulk: float, shear: float,
+                           bmax: float | None = 2.0) -> float:
+    """omega_max = sqrt(lambda_max(M^-1 K)) of the linearised corrected scheme for the
+    particle set x (N x dim): periodic in the box of edge lengths box (minimum image),
+    or free (box None: the surfaces are free)."""
+    x = np.asarray(x, dtype=float)
+    n, dim = x.shape
+    vol = np.asarray(mass, dtype=float) / np.asarray(rho, dtype=float)
+    cut = 2.0 * h
+    rows = []                                   # (i, j, w_ij, dx_ij) over every pair
+    for i in range(n):
+        d = x[i] - x
+        if box is not None:
+            d -= box * np.round(d / box)
+        r = np.linalg.norm(d, axis=1)
+        js = np.nonzero((r > 0.0) & (r < cut))[0]
+        w = vol[js] * kernel_derivative(r[js], h, dim) / r[js]
+        rows.append((i, js, w, d[js]))
+    gmat = np.zeros((n * dim * dim, n * dim))
+    for i, js, w, d in rows:
+        a = -(w[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0)
+        b = bounded_inverse(a, bmax)
+        db = d @ b                                # dx_ij^T B_i, one row per j
+        for p in range(dim):
+            for q in range(dim):
+                row = i * dim * dim + p * dim + q
+                coef = w * db[:, q]
+                gmat[row, js * dim + p] += coef
+                gmat[row, i * dim + p] -= coef.sum()
+    cm = elastic_matrix(dim, bulk, shear)
+    weight = np.kron(np.diag(vol), cm)
+    k = gmat.T @ weight @ gmat
+    minv = 1.0 / np.sqrt(np.repeat(np.asarray(mass, dtype=float), dim))
+    k = minv[:, None] * k * minv[None, :]
+    return float(np.sqrt(max(np.linalg.eigvalsh(0.5 * (k + k.T))[-1], 0.0)))

@@ -1,0 +1,175 @@
+"""The stability limit of the time step (examples/time-step-limit): for linear elastic
+particle sets, the largest frequency omega_max of the linearised scheme
+(lammps_dsph.leapfrog_limit, numpy) against the code run at a fixed time step just
+below and just above 2/omega_max; and how the sound-speed criterion of fix
+sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.
+
+    python -m lammps_dsph time-step-limit [--out examples/time-step-limit]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import tempfile
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .leapfrog_limit import bounded_inverse, kernel_derivative, lattice_limit, operator_max_frequency
+from .reflogs import make_reference
+from .runs import Run, run_deck
+from .session import repo_root
+
+# the deck's material and resolution (units lj)
+BULK, SHEAR, H, RHO, MASS = 1.0, 0.5, 1.2, 1.0, 1.0
+C_LONG = float(np.sqrt((BULK + 4.0 * SHEAR / 3.0) / RHO))
+BELOW, ABOVE = 0.98, 1.02      # the runs, in units of 2/omega_max
+STEPS = 600
+PLAIN = 1e12                   # pair bmax for "no bound" (s = 1 unless lambda_min(A) < 1e-12)
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    dim: int
+    n: int
+    bnd: str           # p: periodic, s: free surfaces
+    jitter: float
+
+    def variables(self) -> dict[str, str]:
+        return {"dim": str(self.dim), "n": str(self.n), "bnd": self.bnd, "jitter": str(self.jitter)}
+
+
+CASES = (
+    Case("square lattice, periodic", 2, 12, "p", 0.0),
+    Case("disordered (0.15 dx), periodic", 2, 12, "p", 0.15),
+    Case("square block, free surfaces", 2, 12, "s", 0.0),
+    Case("disordered block (0.1 dx), free surfaces", 2, 12, "s", 0.1),
+    Case("cubic lattice, periodic", 3, 6, "p", 0.0),
+    Case("disordered cube (0.1 dx), free surfaces", 3, 6, "s", 0.1),
+)
+
+
+def deck_path() -> str:
+    return os.path.join(repo_root(), "examples", "time-step-limit", "in.time-step-limit")
+
+
+@dataclass
+class Limit:
+    case: str
+    bmax: str
+    atoms: int
+    omega_h_over_c: float          # h omega_max / c
+    dt_limit: float                # 2 / omega_max
+    lambda_b_max: float            # the largest eigenvalue of B over the atoms
+    criterion_cfl_limit: float     # the C of dt = C h/(c lambda_max(B)) at dt_limit
+    below_completed: bool
+    below_energy_ratio: float      # (K + E_el) at the end / at the start
+    above_completed: bool
+    above_energy_ratio: float
+    above_error: str
+
+
+def _printed(run: Run, key: str) -> float:
+    lines = [line for line in run.text.splitlines() if line.startswith(key + " ")]
+    return float(lines[-1].split()[1]) if lines else float("nan")
+
+
+def positions(path: str, dim: int) -> np.ndarray:
+    return np.loadtxt(path, skiprows=9)[:, 1:1 + dim]
+
+
+def largest_b(x: np.ndarray, box: np.ndarray | None, bmax: float | None) -> float:
+    """max over the atoms of lambda_max(B_i) (B the bounded inverse of A_i)."""
+    best = 0.0
+    for i in range(len(x)):
+        d = x[i] - x
+        if box is not None:
+            d -= box * np.round(d / box)
+        r = np.linalg.norm(d, axis=1)
+        near = (r > 0.0) & (r < 2.0 * H)
+        w = (MASS / RHO) * kernel_derivative(r[near], H, x.shape[1]) / r[near]
+        a = -(w[:, None, None] * d[near][:, :, None] * d[near][:, None, :]).sum(axis=0)
+        best = max(best, float(np.linalg.eigvalsh(bounded_inverse(a, bmax))[-1]))
+    return best
+
+
+def measure_case(case: Case, bmax: float | None) -> Limit:
+    pair_bmax = PLAIN if bmax is None else bmax
+    base = {**case.variables(), "bmax": str(pair_bmax)}
+    with tempfile.TemporaryDirectory(prefix="dsph-dtlimit-") as out:
+        probe = run_deck(deck_path(), {**base, "steps": 0, "dt": 0.01}, out_dir=out,
+                         require=("positions.txt",))
+        if not probe.completed:
+            raise RuntimeError(f"{case.name}: {probe.error}")
+        x = positions(os.path.join(out, "positions.txt"), case.dim)
+    box = np.full(case.dim, float(case.n)) if case.bnd == "p" else None
+    ones = np.ones(len(x))
+    omega = operator_max_frequency(x, box, MASS * ones, RHO * ones, H, BULK, SHEAR, bmax=bmax)
+    dt = 2.0 / omega
+    lam = largest_b(x, box, bmax)
+    runs = [run_deck(deck_path(), {**base, "steps": STEPS, "dt": f * dt}, require=())
+            for f in (BELOW, ABOVE)]
+    ratio = [(_printed(r, "END") / _printed(r, "START")) if r.completed else float("nan") for r in runs]
+    return Limit(case.name, "2" if bmax is not None else "none", len(x), omega * H / C_LONG, dt, lam,
+                 dt * C_LONG * lam / H, runs[0].completed, ratio[0], runs[1].completed, ratio[1],
+                 runs[1].error)
+
+
+def lattice_table() -> list[dict[str, float]]:
+    rows = []
+    for dim in (1, 2, 3):
+        for hdx in (1.2, 1.3, 1.5):
+            lim = lattice_limit(dim, hdx)
+            rows.append({"dim": dim, "h_over_dx": hdx, "h_gmax": lim.h_gmax, "cfl_limit": lim.cfl_limit,
+                         "beta_h": lim.beta_h})
+    return rows
+
+
+def markdown(results: dict[str, object]) -> str:
+    lines = ["| set | bmax | atoms | h ω_max / c | λ_max(B) | C of the criterion at the limit | "
+             "at 0.98 (K+E_el)/start | at 1.02 |",
+             "|---|---|---|---|---|---|---|---|"]
+    for row in results["limits"]:  # type: ignore[attr-defined]
+        step = re.search(r"step (\d+)", row["above_error"])
+        above = (f"grew {row['above_energy_ratio']:.2g}×" if row["above_completed"]
+                 else f"stopped at step {step.group(1)}" if step else "stopped")
+        below = f"{row['below_energy_ratio']:.3f}" if row["below_completed"] else "stopped"
+        lines.append(f"| {row['case']} | {row['bmax']} | {row['atoms']} | {row['omega_h_over_c']:.3f} | "
+                     f"{row['lambda_b_max']:.2f} | {row['criterion_cfl_limit']:.2f} | {below} | {above} |")
+    return "\n".join(lines)
+
+
+def measure(out: str) -> dict[str, object]:
+    limits = [asdict(measure_case(case, bmax)) for case in CASES for bmax in (2.0, None)]
+    results: dict[str, object] = {"below": BELOW, "above": ABOVE, "steps": STEPS, "h_over_dx": H,
+                                  "lattice": lattice_table(), "limits": limits}
+    with open(os.path.join(out, "results.json"), "w") as fh:
+        json.dump(results, fh, indent=1)
+    make_reference(deck_path(), "time-step-limit", {"bnd": "s", "jitter": "0.1", "dt": "1.0"})
+    print(markdown(results))
+    return results
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "time-step-limit"))
+
+
+def job(args: argparse.Namespace) -> int:
+    os.makedirs(args.out, exist_ok=True)
+    measure(args.out)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(parser)
+    return job(parser.parse_args(argv))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
