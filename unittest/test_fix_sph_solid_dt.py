@@ -142,6 +142,54 @@ def test_guard_rail_particle_moving_more_than_h(run_deck):
     assert_lammps_error(proc, "Fix sph/solid", "moved", "more than h", "reduce the time step")
 
 
+START_STATE = """units lj
+dimension 2
+boundary s s p
+atom_style sph
+atom_modify map array
+lattice sq 1.0
+region box block 0 8 0 8 -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+pair_style sph/solid energy yes
+pair_coeff 1 1 rho0 1.0 h 1.2 eos linear 1.0 strength elastic 0.5
+mass 1 1.0
+set group all sph/rho 1.0
+set group all sph/e 0.0
+velocity all create 1e-4 4928 dist gaussian
+fix integrate all sph/solid
+fix dt all sph/solid/dt
+run 5
+{bad}
+run 5
+"""
+
+# atom 3 only: inf - inf is NaN there, 0 - 0 elsewhere
+NAN_ON_ATOM_3 = """variable vv atom (id==3)*1e308*1e308-(id==3)*1e308*1e308
+velocity all set v_vv NULL NULL sum yes"""
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+@pytest.mark.parametrize("bad, fragments", [
+    (NAN_ON_ATOM_3, ("atom 3 (type 1)", "non-finite state", "v = (")),
+    ("set atom 3 sph/rho 0.0", ("atom 3 (type 1)", "rho = 0", "sph/rho")),
+], ids=["nan-velocity", "zero-density"])
+def test_a_bad_state_between_runs_names_the_atom_and_the_cause(run_deck, nprocs, bad, fragments):
+    """A NaN velocity or a zero density set between two runs stops the next run before its
+    first force evaluation, naming the atom and what is wrong with it (before: 'atom 1
+    moved -nan', and 'the stable time step 0'), on every rank."""
+    proc = run_deck(START_STATE.format(bad=bad), nprocs=nprocs, timeout=120)
+    text = assert_lammps_error(proc, "Fix sph/solid:", "starts the run", *fragments)
+    assert "moved" not in text and "time step" not in text, text
+
+
+def test_a_density_never_set_is_named(run_deck):
+    deck = START_STATE.format(bad="").replace("set group all sph/rho 1.0\n", "")
+    proc = run_deck(deck, timeout=120)
+    assert_lammps_error(proc, "Fix sph/solid:", "atom 1 (type 1)", "starts the run with rho = 0",
+                        "create_atoms leaves it 0")
+
+
 def test_fallback_warning_on_a_single_row(run_deck):
     atoms = "\n".join(f"create_atoms 1 single {0.001 * k + 0.0005} 0.005 0 units box" for k in range(8))
     deck = DEGENERATE.format(boundary="f f p", atoms=atoms).replace("run 20", "run 100")

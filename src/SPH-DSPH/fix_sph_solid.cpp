@@ -157,12 +157,46 @@ void FixSPHSolid::init()
                      STYLE, id);
   }
   reset_dt();
+  check_start_state();
 
   // a fresh start: the estimated velocity is the velocity
   if (!(carry_ && rates_step_ == update->ntimestep)) {
     double **v = atom->v, **vest = atom->vest;
     for (int i = 0; i < atom->nlocal; ++i)
       for (int k = 0; k < 3; ++k) vest[i][k] = v[i][k];
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the state a run starts from: a density at or below rhomin rho0 (e.g. never
+   set: sph/rho is 0 after create_atoms; not with summation density, which the
+   pair computes) or a non-finite position, velocity or
+   energy (a variable or a Python scatter that produced NaN or inf) is named
+   with its atom before the first force evaluation can spread it
+------------------------------------------------------------------------- */
+
+void FixSPHSolid::check_start_state()
+{
+  double **x = atom->x, **v = atom->v;
+  const double *rho = atom->rho, *e = atom->esph;
+  const int *type = atom->type, *mask = atom->mask;
+  const bool continuity = !pair_->density_summation();    // else the pair sums rho
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double rho0 = pair_->material(type[i]).rho0;
+    if (continuity && !(rho[i] > rhomin_ * rho0 && std::isfinite(rho[i])))
+      error->one(FLERR,
+                 "{}: atom {} (type {}) starts the run with rho = {}, expected a finite density "
+                 "above rhomin {} times rho0 = {}; set it with 'set ... sph/rho' (create_atoms "
+                 "leaves it 0)",
+                 STYLE, atom->tag[i], type[i], rho[i], rhomin_, rho0);
+    if (!std::isfinite(x[i][0] + x[i][1] + x[i][2]) ||
+        !std::isfinite(v[i][0] + v[i][1] + v[i][2]) || !std::isfinite(e[i]))
+      error->one(FLERR,
+                 "{}: atom {} (type {}) starts the run with a non-finite state: x = ({}, {}, {}), "
+                 "v = ({}, {}, {}), e = {}; check the commands or the Python calls that set it",
+                 STYLE, atom->tag[i], type[i], x[i][0], x[i][1], x[i][2], v[i][0], v[i][1],
+                 v[i][2], e[i]);
   }
 }
 
@@ -229,6 +263,13 @@ void FixSPHSolid::initial_integrate(int)
     // guard rail: no particle may move more than its smoothing length h in one step
     const double h = pair_->smoothing_length(type[i]);
     const double step2 = dtv_ * dtv_ * (vh[0] * vh[0] + vh[1] * vh[1] + vh[2] * vh[2]);
+    if (!std::isfinite(step2))
+      error->one(FLERR,
+                 "{}: step {}: atom {} (type {}) has a non-finite velocity or force: v = ({}, {}, "
+                 "{}), f = ({}, {}, {}); the state was set to NaN or inf (a command or a Python "
+                 "call between runs), or the run is unstable",
+                 STYLE, update->ntimestep, atom->tag[i], type[i], v[i][0], v[i][1], v[i][2],
+                 f[i][0], f[i][1], f[i][2]);
     if (!(step2 < h * h))
       error->one(FLERR,
                  "{}: step {}: atom {} (type {}) moved {} in one step, more than h = {} (v = ({}, "

@@ -75,6 +75,7 @@ class FixSPHSolid : public Fix {
   void save_rates();
   void restore_rates();
   void check_fallbacks();
+  void check_start_state();    // ERROR naming an atom whose state cannot start a run
 };
 
 }    // namespace LAMMPS_NS
