@@ -77,8 +77,7 @@ def lattice_limit(dim: int, h_over_dx: float, nk: int | None = None) -> LatticeL
     dxs = -_lattice_neighbours(dim, h)          # x_i - x_j with x_i = 0
     r = np.linalg.norm(dxs, axis=1)
     w = kernel_derivative(r, h, dim) / r          # V_j = 1
-    a = -(w[:, None, None] * dxs[:, :, None] * dxs[:, None, :]).sum(axis=0)
-    b = np.linalg.inv(a)
+    b = np.linalg.inv(correction_matrix(w, dxs))
     ks = np.linspace(0.0, np.pi, nk)
     best, kbest = 0.0, np.zeros(dim)
     for chunk in _chunks(np.array(list(itertools.product(ks, repeat=dim))), 20000):
@@ -124,6 +123,45 @@ def bounded_inverse(a: np.ndarray, bmax: float | None) -> np.ndarray:
     return min(1.0, bmax * float(np.linalg.eigvalsh(0.5 * (a + a.T))[0])) * inv
 
 
+@dataclass(frozen=True)
+class Neighbourhood:
+    """Atom i's pairs: neighbour indices, w_ij = V_j W'(r)/r and dx_ij = x_i - x_j."""
+
+    i: int
+    j: np.ndarray
+    w: np.ndarray
+    dx: np.ndarray
+
+
+def neighbourhoods(x: np.ndarray, box: np.ndarray | None, vol: np.ndarray,
+                   h: float) -> list[Neighbourhood]:
+    """Every atom's pairs within 2h: periodic in the box of edge lengths box (minimum
+    image), or free (box None)."""
+    n, dim = x.shape
+    out = []
+    for i in range(n):
+        d = x[i] - x
+        if box is not None:
+            d -= box * np.round(d / box)
+        r = np.linalg.norm(d, axis=1)
+        js = np.nonzero((r > 0.0) & (r < 2.0 * h))[0]
+        out.append(Neighbourhood(i, js, vol[js] * kernel_derivative(r[js], h, dim) / r[js], d[js]))
+    return out
+
+
+def correction_matrix(w: np.ndarray, dx: np.ndarray) -> np.ndarray:
+    """A = -sum_j w_j dx_j (x) dx_j (the pair's A; B is its bounded inverse)."""
+    a: np.ndarray = -(w[:, None, None] * dx[:, :, None] * dx[:, None, :]).sum(axis=0)
+    return a
+
+
+def largest_correction(x: np.ndarray, box: np.ndarray | None, vol: np.ndarray, h: float,
+                       bmax: float | None = 2.0) -> float:
+    """max over the atoms of lambda_max(B_i), B the bounded inverse of A_i."""
+    return max(float(np.linalg.eigvalsh(bounded_inverse(correction_matrix(nb.w, nb.dx), bmax))[-1])
+               for nb in neighbourhoods(np.asarray(x, dtype=float), box, vol, h))
+
+
 def operator_max_frequency(x: np.ndarray, box: np.ndarray | None, mass: np.ndarray,
                            rho: np.ndarray, h: float, bulk: float, shear: float,
                            bmax: float | None = 2.0) -> float:
@@ -133,29 +171,16 @@ def operator_max_frequency(x: np.ndarray, box: np.ndarray | None, mass: np.ndarr
     x = np.asarray(x, dtype=float)
     n, dim = x.shape
     vol = np.asarray(mass, dtype=float) / np.asarray(rho, dtype=float)
-    cut = 2.0 * h
-    rows = []                                   # (i, j, w_ij, dx_ij) over every pair
-    for i in range(n):
-        d = x[i] - x
-        if box is not None:
-            d -= box * np.round(d / box)
-        r = np.linalg.norm(d, axis=1)
-        js = np.nonzero((r > 0.0) & (r < cut))[0]
-        w = vol[js] * kernel_derivative(r[js], h, dim) / r[js]
-        rows.append((i, js, w, d[js]))
     gmat = np.zeros((n * dim * dim, n * dim))
-    for i, js, w, d in rows:
-        a = -(w[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0)
-        b = bounded_inverse(a, bmax)
-        db = d @ b                                # dx_ij^T B_i, one row per j
+    for nb in neighbourhoods(x, box, vol, h):
+        db = nb.dx @ bounded_inverse(correction_matrix(nb.w, nb.dx), bmax)   # dx_ij^T B_i per j
         for p in range(dim):
             for q in range(dim):
-                row = i * dim * dim + p * dim + q
-                coef = w * db[:, q]
-                gmat[row, js * dim + p] += coef
-                gmat[row, i * dim + p] -= coef.sum()
-    cm = elastic_matrix(dim, bulk, shear)
-    weight = np.kron(np.diag(vol), cm)
+                row = nb.i * dim * dim + p * dim + q
+                coef = nb.w * db[:, q]
+                gmat[row, nb.j * dim + p] += coef
+                gmat[row, nb.i * dim + p] -= coef.sum()
+    weight = np.kron(np.diag(vol), elastic_matrix(dim, bulk, shear))
     k = gmat.T @ weight @ gmat
     minv = 1.0 / np.sqrt(np.repeat(np.asarray(mass, dtype=float), dim))
     k = minv[:, None] * k * minv[None, :]

@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .leapfrog_limit import bounded_inverse, kernel_derivative, lattice_limit, operator_max_frequency
+from .leapfrog_limit import largest_correction, lattice_limit, operator_max_frequency
 from .reflogs import make_reference
 from .runs import Run, run_deck
 from .session import repo_root
@@ -83,21 +83,6 @@ def positions(path: str, dim: int) -> np.ndarray:
     return np.loadtxt(path, skiprows=9)[:, 1:1 + dim]
 
 
-def largest_b(x: np.ndarray, box: np.ndarray | None, bmax: float | None) -> float:
-    """max over the atoms of lambda_max(B_i) (B the bounded inverse of A_i)."""
-    best = 0.0
-    for i in range(len(x)):
-        d = x[i] - x
-        if box is not None:
-            d -= box * np.round(d / box)
-        r = np.linalg.norm(d, axis=1)
-        near = (r > 0.0) & (r < 2.0 * H)
-        w = (MASS / RHO) * kernel_derivative(r[near], H, x.shape[1]) / r[near]
-        a = -(w[:, None, None] * d[near][:, :, None] * d[near][:, None, :]).sum(axis=0)
-        best = max(best, float(np.linalg.eigvalsh(bounded_inverse(a, bmax))[-1]))
-    return best
-
-
 def measure_case(case: Case, bmax: float | None) -> Limit:
     pair_bmax = PLAIN if bmax is None else bmax
     base = {**case.variables(), "bmax": str(pair_bmax)}
@@ -111,7 +96,7 @@ def measure_case(case: Case, bmax: float | None) -> Limit:
     ones = np.ones(len(x))
     omega = operator_max_frequency(x, box, MASS * ones, RHO * ones, H, BULK, SHEAR, bmax=bmax)
     dt = 2.0 / omega
-    lam = largest_b(x, box, bmax)
+    lam = largest_correction(x, box, (MASS / RHO) * ones, H, bmax)
     runs = [run_deck(deck_path(), {**base, "steps": STEPS, "dt": f * dt}, require=())
             for f in (BELOW, ABOVE)]
     ratio = [(_printed(r, "END") / _printed(r, "START")) if r.completed else float("nan") for r in runs]
