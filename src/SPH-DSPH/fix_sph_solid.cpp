@@ -16,8 +16,18 @@
                S(t+dt) = Q S(t) Q^T + dt 2G dev(eps_dot)  (Hughes-Winget rotation)
                and the plastic return from eps_p(t); then a(t+dt) from the new state
      final:    v(t+dt) = v_half + dt/2 a(t+dt);
-               e(t+dt) = e(t) + dt/2 (de/dt(t) + de/dt(t+dt)), the pair work booked with
-               the predicted velocity v(t) + dt a(t) ~ v(t+dt)
+               e(t+dt) = e(t) + dt/2 (de/dt(t) + de/dt(t+dt))
+   With the SPH (pair-work) energy form the rate of a force evaluation is the
+   work of the pair force P at the full-step velocity, m de/dt = -P . v(t+dt):
+   the pair loop books it at v_half (pair by pair, Galilean invariant) and
+   final_integrate adds -dt/2 P . a(t+dt), the atom's own final kick.  A half
+   kick of F over dt/2 also changes K by -+dt^2/8 |F|^2/m beyond F . v dt/2
+   (the kick towards and away from the full step); e takes that too, + at the
+   final kick, - at the next step's first, so that with no other force
+   K + sum m e is conserved to round-off at every step and any dt (and e in
+   the force evaluation is the one of the modified energy, the two parts
+   cancelling at a fixed dt).  The CSPM/DSPH energy forms book the pair work
+   with the predicted velocity v(t) + dt a(t) ~ v(t+dt) (K + sum m e to O(dt^2)).
    A fluid on the pair's fused pass (no velocity gradient) keeps the explicit
    trapezoid (predictor-corrector) for rho and e with vest = v + dt a.
    Every stress the forces, the work terms and the output see is a returned
@@ -54,6 +64,13 @@ using namespace FixConst;
 
 static constexpr const char *STYLE = "Fix sph/solid";
 
+// dt^2/4 |F|^2/m^2 (dtfm = dt/(2m)): twice the kinetic energy per unit mass that a half
+// kick of F gives beyond F . v dt/2, v the full-step velocity
+static inline double kick_energy(double dtfm, const double *f)
+{
+  return dtfm * dtfm * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+}
+
 static_assert(PHYSICAL_COLUMNS <= MIGRATING_COLUMNS && MIGRATING_COLUMNS <= STATE_COLUMNS,
               "state groups must be contiguous: PHYSICAL, STEP, SCRATCH");
 // the columns of the fields used below
@@ -66,7 +83,7 @@ static constexpr int C_S = column(STRESS_DEV), C_EPSP = column(EPSP),
                      C_S0 = column(STRESS0), C_DRHO0 = column(DRHO0), C_DE0 = column(DE0),
                      C_EPSP0 = column(EPSP0),
                      C_WP0 = column(PLASTIC_WORK0), C_L = column(VELGRAD), C_FLAG = column(FLAG),
-                     C_VPRED = column(VPRED);
+                     C_VPRED = column(VPRED), C_PF = column(PAIR_FORCE);
 // failure (damage_stage)
 static constexpr int C_D = column(DAMAGE), C_D0 = column(DAMAGE0), C_FLAW = column(FLAW_STRAIN);
 
@@ -120,6 +137,7 @@ FixSPHSolid::FixSPHSolid(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 2;
   extvector = 0;
   global_freq = 1;
+  comm_reverse = 3;    // the pair force P
   comm_forward = 20;    // S, the damage (failure), rho and the predicted velocity, or S, the
                         // damage and the last L (the pair's reconstruction)
 
@@ -138,7 +156,7 @@ FixSPHSolid::~FixSPHSolid()
 
 int FixSPHSolid::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | PRE_REVERSE | FINAL_INTEGRATE;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -243,6 +261,7 @@ void FixSPHSolid::initial_integrate(int)
   const bool continuity = !pair_->density_summation();
   const bool energy = pair_->needs_energy();
   const bool leapfrog = pair_->velocity_gradient();
+  const bool pair_work = leapfrog && pair_->pair_work_energy();
   if (restore_pending_) {
     restore_rates();
     restore_pending_ = false;
@@ -278,7 +297,10 @@ void FixSPHSolid::initial_integrate(int)
                  STYLE, update->ntimestep, atom->tag[i], type[i], std::sqrt(step2), h, vh[0],
                  vh[1], vh[2]);
     double *st = state_[i];
-    for (int k = 0; k < 3; ++k) st[C_VPRED + k] = vh[k] + dtfm * f[i][k];
+    if (!pair_work)
+      for (int k = 0; k < 3; ++k) st[C_VPRED + k] = vh[k] + dtfm * f[i][k];
+    else if (energy)
+      e[i] -= 0.5 * kick_energy(dtfm, f[i]);    // the first half kick's dt^2/8 |F|^2/m
     st[C_RHO0] = rho[i];
     st[C_E0] = e[i];
     st[C_DRHO0] = drho[i];
@@ -297,6 +319,38 @@ void FixSPHSolid::initial_integrate(int)
       if (energy) e[i] += dtv_ * de[i];
     }
   }
+}
+
+/* ----------------------------------------------------------------------
+   the force of this step's evaluation before the other fixes add theirs (the
+   pair style's, and any other force style's): P of the final kick's pair work.
+   With newton on, the ghosts' parts are summed onto their owners here, as the
+   reverse communication of f that follows does for f.
+------------------------------------------------------------------------- */
+
+void FixSPHSolid::pre_reverse(int, int)
+{
+  if (!(pair_->velocity_gradient() && pair_->pair_work_energy())) return;
+  double **f = atom->f;
+  const int n = atom->nlocal + (force->newton ? atom->nghost : 0);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) state_[i][C_PF + k] = f[i][k];
+  if (force->newton) comm->reverse_comm(this);
+}
+
+int FixSPHSolid::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i)
+    for (int k = 0; k < 3; ++k) buf[m++] = state_[i][C_PF + k];
+  return m;
+}
+
+void FixSPHSolid::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) state_[list[i]][C_PF + k] += buf[m++];
 }
 
 /* ----------------------------------------------------------------------
@@ -368,6 +422,7 @@ void FixSPHSolid::final_integrate()
   const bool continuity = !pair_->density_summation();
   const bool energy = pair_->needs_energy();
   const bool leapfrog = pair_->velocity_gradient();
+  const bool pair_work = leapfrog && pair_->pair_work_energy();
 
   // the largest sigma_vm / Y that the force evaluation of this step saw
   yield_ratio_last_ = pair_->yield_ratio_local();
@@ -381,8 +436,15 @@ void FixSPHSolid::final_integrate()
     double *st = state_[i];
     if (leapfrog) {
       // the trapezoid of the pair work of this and the last force evaluation, each at
-      // its predicted velocity: K + sum m e is then conserved to O(dt^2), bounded
+      // its full-step velocity (the SPH form: the pair loop booked it at v_half, the
+      // final kick's part -dt/2 P . F / m is added here; see the head of the file)
+      if (pair_work) {
+        const double m = rmass ? rmass[i] : mass[type[i]];
+        const double *P = st + C_PF;
+        de[i] -= dtf_ * (P[0] * f[i][0] + P[1] * f[i][1] + P[2] * f[i][2]) / (m * m);
+      }
       if (energy) e[i] = st[C_E0] + dtf_ * (st[C_DE0] + de[i]);
+      if (pair_work && energy) e[i] += 0.5 * kick_energy(dtfm, f[i]);    // the final kick's
     } else {
       // a fluid on the fused pass: the corrector of the trapezoid rule
       if (continuity) rho[i] = st[C_RHO0] + dtf_ * (st[C_DRHO0] + drho[i]);

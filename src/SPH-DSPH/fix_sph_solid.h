@@ -26,6 +26,7 @@ class FixSPHSolid : public Fix {
   void init() override;
   void setup(int) override;
   void initial_integrate(int) override;
+  void pre_reverse(int, int) override;
   void final_integrate() override;
   void reset_dt() override;
 
@@ -42,6 +43,8 @@ class FixSPHSolid : public Fix {
   void restart(char *) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
   double compute_vector(int) override;
 

@@ -117,7 +117,7 @@ void FixSPHSolidDt::setup(int)
     dt_first_ = 0.0;
     int tag;
     double speed;
-    energy0_ = total_energy(&tag, &speed);
+    energy0_ = total_energy(&tag, &speed).total;
   }
   choose(true);
 }
@@ -129,43 +129,50 @@ void FixSPHSolidDt::end_of_step()
   choose(false);
   if (egrowth_ <= 0.0) return;
   // a closed system keeps K + sum m e; unbounded growth is a blow-up in progress that
-  // the other guard rails may miss (particles flying apart keep rho and dt sane)
+  // the other guard rails may miss (particles flying apart keep rho and dt sane).
+  // With the pair-work energy of fix sph/solid, K + sum m e is kept to round-off even
+  // then: the internal energy pays for the kinetic one, so K is tested too (it cannot
+  // exceed the total while e >= 0)
   int tag;
   double speed;
-  const double energy = total_energy(&tag, &speed);
-  if (!(energy - energy0_ <= egrowth_ * std::fabs(energy0_)))
+  const Energies en = total_energy(&tag, &speed);
+  const double limit = energy0_ + egrowth_ * std::fabs(energy0_);
+  if (!(en.total <= limit && en.kinetic <= limit))
     error->all(FLERR,
-               "{}: step {}: the total energy K + sum m e of the group is {}, more than "
-               "energy/growth {} times |{}| above its value at the start of the run (fastest "
+               "{}: step {}: the {} energy of the group is {}, more than energy/growth {} "
+               "times |{}| above the total energy K + sum m e at the start of the run (fastest "
                "atom {}, speed {}); the run is unstable: raise the viscosity, enable artificial "
                "stress (tension), or raise energy/growth if work is done on the system",
-               STYLE, update->ntimestep, energy, egrowth_, energy0_, tag, speed);
+               STYLE, update->ntimestep, en.total <= limit ? "kinetic" : "total K + sum m e",
+               en.total <= limit ? en.kinetic : en.total, egrowth_, energy0_, tag, speed);
 }
 
 /* ----------------------------------------------------------------------
    K + sum m e over the group (all ranks), and the fastest atom
 ------------------------------------------------------------------------- */
 
-double FixSPHSolidDt::total_energy(int *fastest_tag, double *fastest_speed) const
+FixSPHSolidDt::Energies FixSPHSolidDt::total_energy(int *fastest_tag,
+                                                    double *fastest_speed) const
 {
   double **v = atom->v;
   const double *e = atom->esph;
   const double *rmass = atom->rmass, *mass = atom->mass;
   const int *type = atom->type, *mask = atom->mask;
-  double local = 0.0, vmax2 = 0.0;
+  double local[2] = {0.0, 0.0}, vmax2 = 0.0;    // K + sum m e, K
   int tag = 0;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double v2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-    local += m * (0.5 * v2 + e[i]);
+    local[0] += m * (0.5 * v2 + e[i]);
+    local[1] += 0.5 * m * v2;
     if (v2 > vmax2) {
       vmax2 = v2;
       tag = (int) atom->tag[i];
     }
   }
-  double energy;
-  MPI_Allreduce(&local, &energy, 1, MPI_DOUBLE, MPI_SUM, world);
+  double energy[2];
+  MPI_Allreduce(local, energy, 2, MPI_DOUBLE, MPI_SUM, world);
   struct {
     double value;
     int rank;
@@ -174,7 +181,7 @@ double FixSPHSolidDt::total_energy(int *fastest_tag, double *fastest_speed) cons
   MPI_Bcast(&tag, 1, MPI_INT, best.rank, world);
   *fastest_tag = tag;
   *fastest_speed = std::sqrt(best.value);
-  return energy;
+  return {energy[0], energy[1]};
 }
 
 /* ----------------------------------------------------------------------

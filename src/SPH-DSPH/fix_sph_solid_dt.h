@@ -47,7 +47,10 @@ class FixSPHSolidDt : public Fix {
   double dt_first_;
   double egrowth_;    // stop when K + sum m e exceeds its start by egrowth |start| (0: off)
   double energy0_;
-  double total_energy(int *fastest_tag, double *fastest_speed) const;
+  struct Energies {
+    double total, kinetic;    // K + sum m e, K
+  };
+  Energies total_energy(int *fastest_tag, double *fastest_speed) const;
   double dt_cfl_, dt_acc_;
   int limiting_;
   // the criteria of the force evaluation of step crit_step_ (-1: none), taken at

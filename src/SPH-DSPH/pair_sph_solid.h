@@ -101,6 +101,9 @@ class PairSPHSolid : public Pair {
   // continuity in the form drho/dt = -rho div v (CSPM, DSPH) rather than the SPH sum
   bool density_rate_proportional() const { return plan_.continuity && !plan_.sph_rho; }
   bool needs_energy() const { return plan_.energy; }
+  // the energy rate is the work of the pair forces (the SPH energy form): booked at the
+  // step's velocity v(t+dt/2), completed by fix sph/solid at the final kick
+  bool pair_work_energy() const { return plan_.energy && plan_.sph_energy; }
   bool has_strength() const { return plan_.strength; }
   bool has_failure() const { return plan_.failure; }
   // the Riemann states are reconstructed with each atom's L of the last step: the fix
@@ -193,7 +196,8 @@ class PairSPHSolid : public Pair {
     double x[3], v[3], V, m;    // position, estimated velocity, volume m/rho, mass
     double Z, t[6], w, im;      // impedance rho c, sigma/rho^2 (or sigma), pair weight, 1/m
     double c, rho;
-    double vw[3];               // the velocity of the pair work (the predicted v(t+dt) in a step)
+    double vw[3];               // the velocity of the pair work: v(t+dt/2), or the predicted
+                                // v(t+dt) with the CSPM/DSPH energy forms
     double D;                   // damage (failure); 0 without
   };
   std::vector<SolidAtom> solid_atoms_;

@@ -150,7 +150,9 @@ void PairSPHSolid::pack_solid_atoms(int from, int to)
 }
 
 // after the state update of a step: the new state, and the velocity whose pair
-// work the energy books, the predicted v(t+dt) (positions and v_half are unchanged)
+// work the energy books (positions and v_half are unchanged): v_half itself with
+// the SPH energy form (fix sph/solid adds the work of the final kick), the
+// predicted v(t+dt) with the CSPM/DSPH forms
 void PairSPHSolid::repack_solid_atoms(int from, int to)
 {
   SolidAtom *rec = solid_atoms_.data();
@@ -158,12 +160,15 @@ void PairSPHSolid::repack_solid_atoms(int from, int to)
   const double *rho = atom->rho;
   double **state = fix_->state();
   const bool failure = plan_.failure;
+  const bool predicted = !plan_.sph_energy;
   for (int i = from; i < to; ++i) {
     SolidAtom &a = rec[i];
     for (int k = 0; k < 6; ++k) a.t[k] = s.tensor[i][k];
     if (failure) a.D = state[i][column(DAMAGE)];
-    const double *vp = state[i] + column(VPRED);
-    for (int k = 0; k < 3; ++k) a.vw[k] = vp[k];
+    if (predicted) {
+      const double *vp = state[i] + column(VPRED);
+      for (int k = 0; k < 3; ++k) a.vw[k] = vp[k];
+    }
     a.V = s.volume[i];
     a.m = s.mass[i];
     a.Z = s.impedance[i];
@@ -702,9 +707,8 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
       const int jtype = type[j];
       const SolidAtom &aj = rec[j];
       const bool same_side = failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : same[jtype];
-      // v_ij of the viscosity (this step's velocity) and of the pair work (vw: in a
-      // step the predicted v(t+dt), so that the booked work matches the kinetic
-      // energy the leapfrog gives to second order)
+      // v_ij of the viscosity (this step's velocity) and of the pair work (vw: see
+      // repack_solid_atoms)
       double dx[D], vij[D], rsq = 0.0, vr = 0.0, vrw = 0.0;
       for (int k = 0; k < D; ++k) {
         dx[k] = ai.x[k] - aj.x[k];

@@ -50,7 +50,10 @@ enum Field : int {
   // scratch of the force evaluation
   VELGRAD,           // velocity gradient of the strain-rate estimate (9)
   FLAG,              // correction fallback flag: 1 CSPM, 2 DSPH
-  VPRED,             // the predicted velocity v(t) + dt a(t) of a step: the pair work's (3)
+  VPRED,             // the predicted velocity v(t) + dt a(t) of a step: the pair work's
+                     // with the CSPM/DSPH energy forms (3)
+  PAIR_FORCE,        // the force of this step's force evaluation, before other fixes add
+                     // theirs: the part of the pair work booked at the final kick (3)
   NFIELDS
 };
 
@@ -75,7 +78,8 @@ inline constexpr FieldSpec FIELD_SPECS[NFIELDS] = {
     {"epsp0", 1, StateGroup::STEP},
     {"plastic_work0", 1, StateGroup::STEP},    {"damage0", 1, StateGroup::STEP},
     {"velgrad", 9, StateGroup::SCRATCH},
-    {"flag", 1, StateGroup::SCRATCH},          {"vpred", 3, StateGroup::SCRATCH}};
+    {"flag", 1, StateGroup::SCRATCH},          {"vpred", 3, StateGroup::SCRATCH},
+    {"pair_force", 3, StateGroup::SCRATCH}};
 
 // the column of the first component of field f in a state row
 constexpr int column(Field f)
