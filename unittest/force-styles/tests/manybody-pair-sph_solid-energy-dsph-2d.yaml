@@ -1,7 +1,7 @@
 ---
 lammps_version: 4 Jul 2026
 tags: SPH-DSPH
-date_generated: Wed Dec 16 13:28:09 2026
+date_generated: Wed Dec 16 17:12:52 2026
 epsilon: 1e-13
 skip_tests: single
 prerequisites: |
