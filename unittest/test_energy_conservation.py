@@ -100,3 +100,26 @@ def test_body_force_work_goes_to_kinetic_energy(run_deck):
     assert h[-1, 1] == pytest.approx(work, rel=1e-9)
     assert work > 1e-6
     assert np.abs(h[:, 2]).max() < 1e-6 * h[-1, 1], (np.abs(h[:, 2]).max(), h[-1, 1])
+
+
+TAYLOR = example("taylor-bar", "in.taylor-bar")
+
+
+def _taylor_balance(run_deck, cfl: str) -> float:
+    proc = run_deck(f"include {TAYLOR}\n", timeout=300,
+                    variables={"dx": "0.001524", "cfl": cfl, "out": run_deck.path(f"out{cfl}")})
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    line = [x for x in proc.stdout.splitlines() if x.startswith("TAYLOR_FINAL")][-1]
+    return float(line.split(" ebal ")[1].split()[0])
+
+
+def test_taylor_bar_energy_balance_with_friction(run_deck):
+    """The Taylor bar on the friction anvil (copper, 190 m/s, D0/dx = 5): K + sum m e +
+    the wall's spring energy + the friction work, against K0, once the rod is at rest.
+    fix sph/solid/wall books the friction's work at the full-step velocity, like the
+    pair work; at the step's v_half (before) the balance was off by O(dt), -2.9e-4 /
+    -1.5e-4 at CFL 0.3 / 0.15 (D0/dx = 8), now 1.7e-5 / 3.6e-6."""
+    coarse = _taylor_balance(run_deck, "0.3")
+    fine = _taylor_balance(run_deck, "0.15")
+    assert abs(coarse) < 5e-5, coarse
+    assert abs(fine) < 0.6 * abs(coarse), (coarse, fine)

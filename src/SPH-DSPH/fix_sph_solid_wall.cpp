@@ -10,7 +10,8 @@
    vt = the tangential part of the atom's predicted velocity vest: at most
    the force that stops the sliding in one step (then the atom sticks), so
    that the friction never reverses the sliding.  The energy dissipated by
-   friction is accumulated (vector element 2) for energy balances.
+   friction, the work of that force at the full-step velocity, is accumulated
+   (vector element 2) for energy balances.
 ------------------------------------------------------------------------- */
 
 #include "fix_sph_solid_wall.h"
@@ -22,6 +23,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -33,7 +35,7 @@ static constexpr const char *STYLE = "Fix sph/solid/wall";
 
 FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis_(2), side_(1), coord_(0.0), stiffness_(0.0), delta_(0.0), mu_(0.0),
-    energy_local_(0.0), normal_local_(0.0), friction_power_local_(0.0), friction_work_(0.0),
+    energy_local_(0.0), normal_local_(0.0), friction_work_(0.0),
     last_step_(-1)
 {
   if (!atom->vest_flag) error->all(FLERR, "{} requires atom_style sph", STYLE);
@@ -96,7 +98,7 @@ FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
 
 int FixSPHSolidWall::setmask()
 {
-  return POST_FORCE;
+  return POST_FORCE | END_OF_STEP;
 }
 
 void FixSPHSolidWall::init()
@@ -117,7 +119,12 @@ void FixSPHSolidWall::post_force(int)
   const int *type = atom->type, *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
-  energy_local_ = normal_local_ = friction_power_local_ = 0.0;
+  energy_local_ = normal_local_ = 0.0;
+  const bool count = update->ntimestep != last_step_ && update->setupflag == 0;
+  if (count) {
+    friction_.assign(3 * (size_t) nlocal, 0.0);
+    friction_dt_ = dt;
+  }
   const int a = axis_;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
@@ -137,16 +144,32 @@ void FixSPHSolidWall::post_force(int)
     if (!(speed > 0.0)) continue;
     const double m = rmass ? rmass[i] : mass[type[i]];
     const double ft = friction_force(mu_, fn, m, speed, dt);
-    for (int k = 0; k < 3; ++k) f[i][k] -= ft * vt[k] / speed;
-    friction_power_local_ += ft * speed;
-  }
-  // the work of the friction of this step (counted once per step, not at set-up)
-  if (update->ntimestep != last_step_ && update->setupflag == 0) {
-    double power = 0.0;
-    MPI_Allreduce(&friction_power_local_, &power, 1, MPI_DOUBLE, MPI_SUM, world);
-    friction_work_ += power * dt;
+    for (int k = 0; k < 3; ++k) {
+      f[i][k] -= ft * vt[k] / speed;
+      if (count) friction_[3 * (size_t) i + k] = -ft * vt[k] / speed;
+    }
   }
   last_step_ = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   the energy the friction of this step took: the work of its force at the
+   full-step velocity v(t+dt), which is what the leapfrog's kicks take from the
+   kinetic energy (fix sph/solid books the pair work the same way), so that
+   K + sum m e + spring + friction is kept to the integrator's O(dt^2)
+------------------------------------------------------------------------- */
+
+void FixSPHSolidWall::end_of_step()
+{
+  if (friction_.empty()) return;
+  double **v = atom->v;
+  const int n = std::min(atom->nlocal, (int) (friction_.size() / 3));
+  double local = 0.0, power = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) local -= friction_[3 * (size_t) i + k] * v[i][k];
+  MPI_Allreduce(&local, &power, 1, MPI_DOUBLE, MPI_SUM, world);
+  friction_work_ += power * friction_dt_;
+  friction_.clear();
 }
 
 double FixSPHSolidWall::compute_scalar()

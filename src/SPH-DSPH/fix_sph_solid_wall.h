@@ -13,6 +13,8 @@ FixStyle(sph/solid/wall,FixSPHSolidWall);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixSPHSolidWall : public Fix {
@@ -23,6 +25,7 @@ class FixSPHSolidWall : public Fix {
   void setup(int) override;
   void min_setup(int) override {}
   void post_force(int) override;
+  void end_of_step() override;
   double compute_scalar() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -44,9 +47,13 @@ class FixSPHSolidWall : public Fix {
   int axis_, side_;         // wall normal: axis 0/1/2, side +1 (lo wall) or -1 (hi wall)
   double coord_;            // wall position
   double stiffness_, delta_, mu_;
-  double energy_local_, normal_local_, friction_power_local_;
+  double energy_local_, normal_local_;
   double friction_work_;    // energy dissipated by friction since the wall was defined
   bigint last_step_;
+  // this step's friction force on each local atom (3 per atom) and the step's dt: its
+  // work at the full-step velocity, the kinetic energy the kicks take (end_of_step)
+  std::vector<double> friction_;
+  double friction_dt_ = 0.0;
 };
 
 }    // namespace LAMMPS_NS
