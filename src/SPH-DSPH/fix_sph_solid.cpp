@@ -261,7 +261,7 @@ void FixSPHSolid::initial_integrate(int)
   const bool continuity = !pair_->density_summation();
   const bool energy = pair_->needs_energy();
   const bool leapfrog = pair_->velocity_gradient();
-  const bool pair_work = leapfrog && pair_->pair_work_energy();
+  const bool pair_work = books_kick_work();
   if (restore_pending_) {
     restore_rates();
     restore_pending_ = false;
@@ -328,9 +328,14 @@ void FixSPHSolid::initial_integrate(int)
    reverse communication of f that follows does for f.
 ------------------------------------------------------------------------- */
 
+bool FixSPHSolid::books_kick_work() const
+{
+  return pair_->velocity_gradient() && pair_->pair_work_energy();
+}
+
 void FixSPHSolid::pre_reverse(int, int)
 {
-  if (!(pair_->velocity_gradient() && pair_->pair_work_energy())) return;
+  if (!books_kick_work()) return;
   double **f = atom->f;
   const int n = atom->nlocal + (force->newton ? atom->nghost : 0);
   for (int i = 0; i < n; ++i)
@@ -422,7 +427,7 @@ void FixSPHSolid::final_integrate()
   const bool continuity = !pair_->density_summation();
   const bool energy = pair_->needs_energy();
   const bool leapfrog = pair_->velocity_gradient();
-  const bool pair_work = leapfrog && pair_->pair_work_energy();
+  const bool pair_work = books_kick_work();
 
   // the largest sigma_vm / Y that the force evaluation of this step saw
   yield_ratio_last_ = pair_->yield_ratio_local();
@@ -621,7 +626,9 @@ void FixSPHSolid::communicate_stress()
 void FixSPHSolid::communicate_state()
 {
   forward_rho_ = true;
-  comm->forward_comm(this, pair_->has_failure() ? 11 : 10);
+  // the predicted velocity only where the pair work is booked with it
+  forward_vpred_ = !books_kick_work();
+  comm->forward_comm(this, (pair_->has_failure() ? 8 : 7) + (forward_vpred_ ? 3 : 0));
   forward_rho_ = false;
 }
 
@@ -638,7 +645,8 @@ int FixSPHSolid::pack_forward_comm(int n, int *list, double *buf, int, int *)
       for (int k = 0; k < 9; ++k) buf[m++] = st[C_LAST_L + k];
     if (forward_rho_) {
       buf[m++] = rho[list[i]];
-      for (int k = 0; k < 3; ++k) buf[m++] = st[C_VPRED + k];
+      if (forward_vpred_)
+        for (int k = 0; k < 3; ++k) buf[m++] = st[C_VPRED + k];
     }
   }
   return m;
@@ -657,7 +665,8 @@ void FixSPHSolid::unpack_forward_comm(int n, int first, double *buf)
       for (int k = 0; k < 9; ++k) st[C_LAST_L + k] = buf[m++];
     if (forward_rho_) {
       rho[i] = buf[m++];
-      for (int k = 0; k < 3; ++k) st[C_VPRED + k] = buf[m++];
+      if (forward_vpred_)
+        for (int k = 0; k < 3; ++k) st[C_VPRED + k] = buf[m++];
     }
   }
 }

@@ -71,6 +71,10 @@ class FixSPHSolid : public Fix {
   bool forward_last_l_ = false;    // forward comm: with S, the last step's L (reconstruction)
   bool forward_rho_;        // forward comm: S, rho and vpred (communicate_state) or S alone
   bool restore_pending_;    // a carried run: restore the saved rates at its first step
+  bool forward_vpred_ = true;    // communicate_state: also the predicted velocity
+  // the SPH energy form on the leapfrog: the pair loop books the pair work at v_half,
+  // this fix the atoms' own kicks (P in pre_reverse, the rest in the integrate steps)
+  bool books_kick_work() const;
   void plastic_stage(const SPHDSPH::Material &mat, double *st, double rho, double e, double rate);
   void damage_stage(const SPHDSPH::Material &mat, int i, double rho, double e, double rate,
                     bool predictor);

@@ -120,10 +120,12 @@ void FixSPHSolidWall::post_force(int)
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
   energy_local_ = normal_local_ = 0.0;
-  const bool count = update->ntimestep != last_step_ && update->setupflag == 0;
+  // this step's friction forces, for end_of_step (once per step, not at set-up)
+  const bool count = mu_ > 0.0 && update->ntimestep != last_step_ && update->setupflag == 0;
   if (count) {
     friction_.assign(3 * (size_t) nlocal, 0.0);
     friction_dt_ = dt;
+    friction_pending_ = true;    // on every rank, also one without atoms
   }
   const int a = axis_;
   for (int i = 0; i < nlocal; ++i) {
@@ -161,7 +163,8 @@ void FixSPHSolidWall::post_force(int)
 
 void FixSPHSolidWall::end_of_step()
 {
-  if (friction_.empty()) return;
+  if (!friction_pending_) return;
+  friction_pending_ = false;
   double **v = atom->v;
   const int n = std::min(atom->nlocal, (int) (friction_.size() / 3));
   double local = 0.0, power = 0.0;

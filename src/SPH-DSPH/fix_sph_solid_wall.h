@@ -54,6 +54,7 @@ class FixSPHSolidWall : public Fix {
   // work at the full-step velocity, the kinetic energy the kicks take (end_of_step)
   std::vector<double> friction_;
   double friction_dt_ = 0.0;
+  bool friction_pending_ = false;
 };
 
 }    // namespace LAMMPS_NS
