@@ -80,11 +80,24 @@ def test_finite_strain_answer_linearises_to_the_acoustic_one():
 def test_bimaterial_interface_stress_converges_at_first_order():
     """Steel onto aluminium, the default scheme: the interface stress error against the
     exact (finite-strain) answer falls at order >= 0.75 from n = 100 to 200 (measured:
-    -1.61e-3, -7.97e-4, -2.78e-4 at n = 100, 200, 400, orders 1.0 and 1.5)."""
+    -7.27e-4, -3.76e-4, -8.86e-5 at n = 100, 200, 400, orders 0.95 and 2.1; the same
+    at half the time step, so it is not a time-step error)."""
     errors = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3) for n in (100, 200)]
     e100, e200 = (r.interface_stress / r.exact_interface_stress - 1.0 for r in errors)
     assert abs(e200) < 1.2e-3, errors[1].summary()
     assert abs(e200) < 0.6 * abs(e100), (e100, e200)
+
+
+def test_bimaterial_interface_stress_l1_converges_and_beats_sph():
+    """The zone's column-by-column error (mean |column stress / exact - 1| within L/4 of
+    the interface), which no cancellation of signs can flatter: the default converges at
+    order >= 1 from n = 100 to 200 and is below plain SPH's at n = 200 (measured:
+    1.85e-3, 7.64e-4, 2.88e-4 at n = 100, 200, 400, orders 1.28 and 1.41; SPH 4.56e-3,
+    1.18e-3, 5.50e-4, while SPH's signed zone mean crosses zero, +2e-6 at n = 200)."""
+    l1 = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3).interface_stress_l1 for n in (100, 200)]
+    sph = run_bars(BARS, 200, target="aluminium", scheme="sph", tend=0.3).interface_stress_l1
+    assert np.log2(l1[0] / l1[1]) >= 1.0, l1
+    assert l1[1] < sph, (l1, sph)
 
 
 def test_bimaterial_interface_columns_without_the_one_sided_bias():

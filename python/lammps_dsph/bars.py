@@ -31,6 +31,7 @@ class BarMeasures:
 
     interface_velocity: float = NAN
     interface_stress: float = NAN
+    interface_stress_l1: float = NAN       # mean |column stress / exact - 1| over the zone
     velocity_jump: float = NAN
     striker_residual: float = NAN
     target_final: float = NAN
@@ -83,7 +84,17 @@ def _total_energy(session: Session) -> float:
     return float(session.lmp.extract_compute("bars_energy", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[5])
 
 
-def _measure(session: Session, stress_column: int, samples: int) -> BarMeasures:
+def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, half_width: float) -> float:
+    """The mean over the particle columns [k dx, (k + 1) dx) inside |x| < half_width of
+    |mean stress of the column / exact - 1|: the zone's error without the cancellation
+    of errors of opposite sign that its mean stress allows."""
+    col = np.floor(x / dx).astype(int)
+    inside = np.abs(x) < half_width
+    errors = [abs(float(np.mean(stress[inside & (col == k)])) / exact - 1.0) for k in np.unique(col[inside])]
+    return float(np.mean(errors))
+
+
+def _measure(session: Session, stress_column: int, samples: int, exact_stress: float) -> BarMeasures:
     nsteps = int(session.equal("nsteps"))
     dt = float(session.setting("dt"))
     period = 2.0 * L_BAR / STEEL.c_long
@@ -96,7 +107,7 @@ def _measure(session: Session, stress_column: int, samples: int) -> BarMeasures:
     session.run(0, post=False)
     e0 = _total_energy(session)
     hist: dict[str, list[float]] = {"t": [], "striker": [], "target": []}
-    at_quarter: tuple[float, float, float] | None = None
+    at_quarter: tuple[float, float, float, float] | None = None
     done = 0
     while done < nsteps:
         step = min(chunk, nsteps - done)
@@ -116,11 +127,14 @@ def _measure(session: Session, stress_column: int, samples: int) -> BarMeasures:
             zone = np.abs(x) < 0.25 * L_BAR
             near = np.abs(x) < 0.1 * L_BAR
             at_quarter = (float(np.mean(vx[zone])), float(-np.mean(sol[zone, stress_column])),
-                          float(np.mean(vx[near & (types == 1)]) - np.mean(vx[near & (types == 2)])))
+                          float(np.mean(vx[near & (types == 1)]) - np.mean(vx[near & (types == 2)])),
+                          zone_column_l1(x, -sol[:, stress_column], float(session.equal("dx")), exact_stress,
+                                         0.25 * L_BAR))
     if at_quarter is None:
         raise RuntimeError(f"the run ended (step {done}) before t = T/4 (step {quarter})")
     return BarMeasures(interface_velocity=at_quarter[0], interface_stress=at_quarter[1],
-                       velocity_jump=at_quarter[2], striker_residual=hist["striker"][-1],
+                       interface_stress_l1=at_quarter[3], velocity_jump=at_quarter[2],
+                       striker_residual=hist["striker"][-1],
                        target_final=hist["target"][-1], energy_drift=(_total_energy(session) - e0) / e0,
                        steps=nsteps, history=hist)
 
@@ -143,7 +157,7 @@ def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsp
     if scheme is not None:
         values["scheme"] = scheme
     values.update(variables or {})
-    run = run_inprocess(deck, values, lambda s: _measure(s, stress_column, samples),
+    run = run_inprocess(deck, values, lambda s: _measure(s, stress_column, samples, sigma_star),
                         label=f"bars {target} {scheme} n={n}", quiet=quiet)
     measured = asdict(run.result) if run.result is not None else {}
     return BarResult(n=n, target=target, scheme=scheme or "none", v=v, exact_interface_velocity=u_star,

@@ -60,7 +60,8 @@ def exact_striker_mean_velocity(t_over_T: np.ndarray, v: float) -> np.ndarray:
 def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int) -> Row:
     if not r.completed:
         return failed_row(problem, scheme, r.n, 8 * r.n, r.run.error, L_BAR / r.n)
-    errors = {"interface_stress": r.stress_error, "interface_velocity": r.velocity_error}
+    errors = {"interface_stress": r.stress_error, "interface_stress_L1": r.interface_stress_l1,
+              "interface_velocity": r.velocity_error}
     hist: dict[str, list[float]] = {}
     if r.target == "steel":
         errors["striker_residual"] = abs(r.striker_residual) / r.v

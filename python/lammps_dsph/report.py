@@ -47,18 +47,23 @@ PROBLEMS = [
             "As the 2D analogue in 3D (in.function-tests-nd -var dim 3 -var shape curved -var k K).",
             spacing_label="particle spacing (1/K)"),
     Problem("bars-steel", "Identical elastic steel bars",
-            ["interface_stress", "striker_residual", "interface_velocity"],
+            ["interface_stress", "interface_stress_L1", "striker_residual", "interface_velocity"],
             "Steel onto steel at 20 m/s in 1D strain (examples/bars/in.bars; 2D plane strain, periodic "
             "across): interface stress 453.9 MPa and velocity v/2 at t = T/4 (T = 2L/c_L), "
             "the exact answer of the deck's model (linear EOS in ρ, hypoelastic deviator: two shocks; "
             "materials.finite_strain_interface), 7.0e-4 above the acoustic ρ c_L v/2 = 453.6 MPa; "
             "striker at rest after the contact time (residual 0) and the exact piecewise-linear striker mean "
-            "velocity in time (history). n = particles per bar.", spacing_label="particle spacing (m)",
+            "velocity in time (history). Interface stress and velocity = the mean -σxx and vx of the "
+            "particles within L/4 of the interface; interface stress L1 = the mean over those particle "
+            "columns of |column mean / exact - 1| (the zone's error without the cancellation of errors of "
+            "opposite sign that its mean allows). n = particles per bar.", spacing_label="particle spacing (m)",
             history_label="|striker mean velocity - exact| / v"),
-    Problem("bars-aluminium", "Steel onto aluminium (bimaterial bars)", ["interface_stress", "interface_velocity"],
+    Problem("bars-aluminium", "Steel onto aluminium (bimaterial bars)",
+            ["interface_stress", "interface_stress_L1", "interface_velocity"],
             "Steel onto 6061 aluminium at 20 m/s: interface stress 243.3 MPa and velocity 14.639 m/s at "
             "t = T/4, the exact answer of the model (finite strain, as for the identical bars; the acoustic "
-            "Z1 Z2 v/(Z1+Z2) = 243.1 MPa is 8.2e-4 below it).", spacing_label="particle spacing (m)"),
+            "Z1 Z2 v/(Z1+Z2) = 243.1 MPa is 8.2e-4 below it); the errors are measured as for the "
+            "identical bars.", spacing_label="particle spacing (m)"),
     Problem("separating-blocks", "Separating blocks (exact answer: nothing happens)",
             ["spurious_von_mises", "spurious_pressure", "target_velocity"],
             "examples/separating-blocks: an elastic steel block (20 x 10 mm) moving away at 20 m/s from an "
@@ -280,11 +285,12 @@ def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
 
 
 # the groups ``refresh`` can run again: the problems of each (rows of results.json), or
-# for "stability" no problem but the report's section of that title
+# for "stability" and "taylor" no problem but the report's section of that title
 REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
     "bars": lambda problem: problem.startswith("bars-"),
     "shock-tubes": lambda problem: problem in ("shock-tube", "sod"),
     "stability": lambda problem: False,
+    "taylor": lambda problem: False,
 }
 
 
@@ -311,6 +317,12 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
         remade["Stability"] = stability.section_from_results(False, results, Path(folder), progress,
                                                              progress.elapsed() - start)
         fresh: list[Row] = []
+    elif group == "taylor":
+        # with the time-step series; the example keeps a copy of the results and figures
+        progress.plan(taylor.costs(False, True))
+        remade["Taylor bar"] = taylor.taylor_section(False, Path(folder), progress, dt_series=True)
+        taylor.copy_to_example(Path(folder))
+        fresh = []
     else:
         fresh = _refreshed_rows(root, group, progress)
     # read after the runs, so that a refresh of another group in the meantime is kept

@@ -22,6 +22,7 @@ import json
 import math
 import pathlib
 import re
+import shutil
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
@@ -535,6 +536,22 @@ def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse:
         lines += [f"(figures not written: {exc})", ""]
     lines += ["Summary:", "", *summary(resolution), "", left_out(quick), ""]
     return "\n".join(lines)
+
+
+EXAMPLE_COPIES = {"taylor-results.json": "results.json", "taylor-convergence.png": "taylor-convergence.png",
+                  "taylor-work-precision.png": "taylor-work-precision.png",
+                  "taylor-final-shape.png": "taylor-final-shape.png"}
+
+
+def copy_to_example(outdir: pathlib.Path) -> list[str]:
+    """Copy the full profile's results and figures from outdir into examples/taylor-bar
+    (its results.json is the report's taylor-results.json)."""
+    written = []
+    for source, name in EXAMPLE_COPIES.items():
+        if (outdir / source).is_file():
+            shutil.copyfile(outdir / source, example_dir() / name)
+            written.append(name)
+    return written
 
 
 def copy_reference_logs(runs_dir: pathlib.Path, dest: pathlib.Path, pattern: str = "*") -> list[str]:
