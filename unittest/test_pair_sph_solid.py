@@ -88,16 +88,26 @@ def test_bimaterial_interface_stress_converges_at_first_order():
     assert abs(e200) < 0.6 * abs(e100), (e100, e200)
 
 
-def test_bimaterial_interface_stress_l1_converges_and_beats_sph():
+@pytest.mark.parametrize("striker, target", [("steel", "aluminium"), ("aluminium", "steel")])
+def test_bimaterial_interface_stress_l1_converges_and_beats_sph(striker, target):
     """The zone's column-by-column error (mean |column stress / exact - 1| within L/4 of
     the interface), which no cancellation of signs can flatter: the default converges at
-    order >= 1 from n = 100 to 200 and is below plain SPH's at n = 200 (measured:
-    1.85e-3, 7.64e-4, 2.88e-4 at n = 100, 200, 400, orders 1.28 and 1.41; SPH 4.56e-3,
-    1.18e-3, 5.50e-4, while SPH's signed zone mean crosses zero, +2e-6 at n = 200)."""
-    l1 = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3).interface_stress_l1 for n in (100, 200)]
-    sph = run_bars(BARS, 200, target="aluminium", scheme="sph", tend=0.3).interface_stress_l1
+    order >= 1 from n = 100 to 200 and is below plain SPH's at n = 200, heavy onto light
+    and light onto heavy (measured, steel onto aluminium: 1.85e-3, 7.64e-4, 2.88e-4 at
+    n = 100, 200, 400, orders 1.28 and 1.41; SPH 4.56e-3, 1.18e-3, 5.50e-4, while SPH's
+    signed zone mean crosses zero, +2e-6 at n = 200.  Aluminium onto steel: 2.35e-3,
+    8.21e-4, 3.38e-4; SPH 4.97e-3, 1.24e-3, 5.76e-4; the same at half the time step)."""
+    l1 = [run_bars(BARS, n, target=target, striker=striker, scheme="dsph", tend=0.3).interface_stress_l1
+          for n in (100, 200)]
+    sph = run_bars(BARS, 200, target=target, striker=striker, scheme="sph", tend=0.3).interface_stress_l1
     assert np.log2(l1[0] / l1[1]) >= 1.0, l1
     assert l1[1] < sph, (l1, sph)
+
+
+def test_bars_deck_rejects_an_unknown_material(run_deck):
+    proc = run_deck("include {}\nrun 0\n".format(BARS), variables={"n": "10", "striker": "copper"})
+    assert proc.returncode != 0
+    assert "ERROR: in.bars: -var striker copper: expected steel or aluminium" in proc.stdout
 
 
 def test_bimaterial_interface_columns_without_the_one_sided_bias():

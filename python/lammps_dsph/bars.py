@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from . import schemes
-from .materials import ELASTIC, STEEL, finite_strain_interface, impact_interface
+from .materials import ELASTIC, finite_strain_interface, impact_interface
 from .plots import pyplot
 from .runs import Run, Session, run_inprocess
 
@@ -46,6 +46,7 @@ class BarResult(BarMeasures):
 
     n: int = 0
     target: str = "steel"
+    striker: str = "steel"
     scheme: str = "dsph"
     v: float = 20.0
     exact_interface_velocity: float = NAN
@@ -94,10 +95,15 @@ def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, h
     return float(np.mean(errors))
 
 
-def _measure(session: Session, stress_column: int, samples: int, exact_stress: float) -> BarMeasures:
+def contact_time(striker: str) -> float:
+    """T = 2L/c_L of the striker: the contact time of identical bars."""
+    return 2.0 * L_BAR / ELASTIC[striker].c_long
+
+
+def _measure(session: Session, stress_column: int, samples: int, exact_stress: float,
+             period: float) -> BarMeasures:
     nsteps = int(session.equal("nsteps"))
     dt = float(session.setting("dt"))
-    period = 2.0 * L_BAR / STEEL.c_long
     quarter = round(0.25 * period / dt)
     # K + sum m e at the end of each step (thermo etotal takes e at the force evaluation)
     session.command("compute bars_energy all sph/solid/conservation")
@@ -141,7 +147,7 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
 
 def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsph", v: float = 20.0,
              tend: float = 1.5, rows: int = 4, samples: int = 30, variables: Mapping[str, object] | None = None,
-             dim: int = 2, stress_column: int = 1, quiet: bool = False) -> BarResult:
+             dim: int = 2, stress_column: int = 1, quiet: bool = False, striker: str = "steel") -> BarResult:
     """Run the bar impact of ``deck`` with a named scheme (examples/common/in.schemes;
     None: a deck without sph/solid, the MACHDYN peer).
 
@@ -151,17 +157,20 @@ def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsp
     # the exact answer of the deck's own model (linear EOS in rho, hypoelastic deviator):
     # two shocks; the acoustic answer is its linearisation, 7e-4 (steel) and 8e-4
     # (aluminium) below it at 20 m/s, the size of the errors measured at n = 400
-    u_star, sigma_star = finite_strain_interface(STEEL, ELASTIC[target], v)
-    sigma_acoustic = impact_interface(STEEL, ELASTIC[target], v)[1]
+    u_star, sigma_star = finite_strain_interface(ELASTIC[striker], ELASTIC[target], v)
+    sigma_acoustic = impact_interface(ELASTIC[striker], ELASTIC[target], v)[1]
     values: dict[str, object] = {"n": n, "target": target, "v": v, "tend": tend, "rows": rows, "dim": dim}
+    if striker != "steel":  # (the MACHDYN peer deck has a steel striker only)
+        values["striker"] = striker
     if scheme is not None:
         values["scheme"] = scheme
     values.update(variables or {})
-    run = run_inprocess(deck, values, lambda s: _measure(s, stress_column, samples, sigma_star),
-                        label=f"bars {target} {scheme} n={n}", quiet=quiet)
+    run = run_inprocess(deck, values, lambda s: _measure(s, stress_column, samples, sigma_star, contact_time(striker)),
+                        label=f"bars {striker} onto {target} {scheme} n={n}", quiet=quiet)
     measured = asdict(run.result) if run.result is not None else {}
-    return BarResult(n=n, target=target, scheme=scheme or "none", v=v, exact_interface_velocity=u_star,
-                     exact_interface_stress=sigma_star, acoustic_interface_stress=sigma_acoustic, run=run,
+    return BarResult(n=n, target=target, striker=striker, scheme=scheme or "none", v=v,
+                     exact_interface_velocity=u_star, exact_interface_stress=sigma_star,
+                     acoustic_interface_stress=sigma_acoustic, run=run,
                      **measured)
 
 
@@ -172,11 +181,11 @@ def interface_columns(deck: str, n: int, target: str = "aluminium", scheme: str 
     columns - 1: the column [k dx, (k + 1) dx)), relative to the exact (finite-strain)
     interface stress, minus 1.  A scheme whose interface treatment is one-sided shows
     here what the zone mean of run_bars averages away."""
-    sigma_star = finite_strain_interface(STEEL, ELASTIC[target], v)[1]
+    sigma_star = finite_strain_interface(ELASTIC["steel"], ELASTIC[target], v)[1]
 
     def measure(session: Session) -> dict[int, float]:
         dt = float(session.setting("dt"))
-        session.run(round(0.25 * (2.0 * L_BAR / STEEL.c_long) / dt))
+        session.run(round(0.25 * contact_time("steel") / dt))
         x = session.atoms("x")[:, 0]
         sig = -session.compute_atom("solid")[:, 1]
         col = np.floor(x / (L_BAR / n)).astype(int)

@@ -63,7 +63,7 @@ def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int)
     errors = {"interface_stress": r.stress_error, "interface_stress_L1": r.interface_stress_l1,
               "interface_velocity": r.velocity_error}
     hist: dict[str, list[float]] = {}
-    if r.target == "steel":
+    if r.target == r.striker:
         errors["striker_residual"] = abs(r.striker_residual) / r.v
         exact = exact_striker_mean_velocity(np.array(r.history["t"]), r.v)
         hist = {"t": r.history["t"], "error": list(np.abs(np.array(r.history["striker"]) - exact) / r.v)}
@@ -85,17 +85,26 @@ def _timed_bar(make: Callable[[], BarResult]) -> tuple[BarResult, float, int]:
     return first[0], seconds, reps
 
 
+def bar_problem_name(striker: str, target: str) -> str:
+    """bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel."""
+    return f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
+
+
 def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Progress,
-                peer_root: str | None = None, peer_resolutions: Sequence[int] | None = None) -> list[Row]:
-    """Identical (target steel) or bimaterial (aluminium) bars; with ``peer_root`` also
-    smd/ulsph (examples/bars/in.bars-ulsph) at ``peer_resolutions``."""
+                peer_root: str | None = None, peer_resolutions: Sequence[int] | None = None,
+                striker: str = "steel") -> list[Row]:
+    """Identical (steel onto steel) or bimaterial bars; with ``peer_root`` also smd/ulsph
+    (examples/bars/in.bars-ulsph, a steel striker only) at ``peer_resolutions``."""
+    if peer_root is not None and striker != "steel":
+        raise ValueError(f"bar_problem: the smd/ulsph deck has a steel striker, not {striker}")
     rows = []
-    tend = 1.5 if target == "steel" else 0.3
-    problem = f"bars-{target}"
+    tend = 1.5 if target == striker else 0.3
+    problem = bar_problem_name(striker, target)
     for scheme in SCHEMES:
         for n in resolutions:
-            progress.step(f"bars ({target}) {label(scheme)} n={n}")
-            r, seconds, reps = _timed_bar(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend))
+            progress.step(f"bars ({striker} onto {target}) {label(scheme)} n={n}")
+            r, seconds, reps = _timed_bar(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend,
+                                                  striker=striker))
             rows.append(_bar_row(problem, label(scheme), r, seconds, reps))
     if peer_root is not None:
         for n in (peer_resolutions or resolutions):
@@ -106,13 +115,28 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
 
 
 def bar_costs(resolutions: Sequence[int], peer_resolutions: Sequence[int]) -> list[float]:
-    """Expected seconds of bar_problem's runs (steel then aluminium): 8n particles x 30n
-    (steel, tend 1.5) or 6n (aluminium, tend 0.3) steps; smd/ulsph about 3 times dearer."""
+    """Expected seconds of the runs of bar_problems: 8n particles x 30n (identical bars,
+    tend 1.5) or 6n (bimaterial, tend 0.3) steps; smd/ulsph about 3 times dearer."""
     out: list[float] = []
-    for per_step in (240.0, 48.0):
+    for striker, target in BAR_PAIRS:
+        per_step = 240.0 if striker == target else 48.0
         out += [per_step * n * n * SECONDS_PER_PARTICLE_STEP for n in resolutions] * len(SCHEMES)
-        out += [3 * per_step * n * n * SECONDS_PER_PARTICLE_STEP for n in peer_resolutions]
+        if striker == "steel":
+            out += [3 * per_step * n * n * SECONDS_PER_PARTICLE_STEP for n in peer_resolutions]
     return out
+
+
+# the report's bar problems, (striker, target): identical, heavy onto light, light onto heavy
+BAR_PAIRS: tuple[tuple[str, str], ...] = (("steel", "steel"), ("steel", "aluminium"), ("aluminium", "steel"))
+
+
+def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer_root: str | None = None,
+                 peer_resolutions: Sequence[int] | None = None) -> list[Row]:
+    """The rows of the bar problems of BAR_PAIRS (the peer smd/ulsph for a steel striker)."""
+    return [row for striker, target in BAR_PAIRS
+            for row in bar_problem(deck, resolutions, target, progress, striker=striker,
+                                   peer_root=peer_root if striker == "steel" else None,
+                                   peer_resolutions=peer_resolutions)]
 
 
 # ---------------------------------------------------------------- separating blocks

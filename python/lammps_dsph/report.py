@@ -64,6 +64,12 @@ PROBLEMS = [
             "t = T/4, the exact answer of the model (finite strain, as for the identical bars; the acoustic "
             "Z1 Z2 v/(Z1+Z2) = 243.1 MPa is 8.2e-4 below it); the errors are measured as for the "
             "identical bars.", spacing_label="particle spacing (m)"),
+    Problem("bars-aluminium-steel", "Aluminium onto steel (light onto heavy)",
+            ["interface_stress", "interface_stress_L1", "interface_velocity"],
+            "6061 aluminium onto steel at 20 m/s, the reverse of the problem above (the striker rebounds): "
+            "interface stress and velocity at t = T/4 (T = 2L/c_L of aluminium) against the exact "
+            "(finite-strain) answer, measured as for the identical bars. No smd/ulsph column: its deck has "
+            "a steel striker.", spacing_label="particle spacing (m)"),
     Problem("separating-blocks", "Separating blocks (exact answer: nothing happens)",
             ["spurious_von_mises", "spurious_pressure", "target_velocity"],
             "examples/separating-blocks: an elastic steel block (20 x 10 mm) moving away at 20 m/s from an "
@@ -117,8 +123,7 @@ def problem_rows(root: str, p: Profile, progress: Progress) -> list[Row]:
     deck = os.path.join(root, "examples", "bars", "in.bars")
     shock_deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
     rows = pb.function_test_problems(root, p.ft_1d, p.ft_nd, progress)
-    for target in ("steel", "aluminium"):
-        rows += pb.bar_problem(deck, p.bars, target, progress, peer_root=root, peer_resolutions=p.bars_peer)
+    rows += pb.bar_problems(deck, p.bars, progress, peer_root=root, peer_resolutions=p.bars_peer)
     rows += pb.separating_problem(root, p.separating, progress)
     rows += pb.shock_problem(shock_deck, p.shock, progress, pb.LIU)
     rows += pb.shock_problem(shock_deck, p.sod, progress, pb.SOD)
@@ -275,9 +280,7 @@ def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
     if group == "bars":
         progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
         deck = os.path.join(root, "examples", "bars", "in.bars")
-        return [row for target in ("steel", "aluminium")
-                for row in pb.bar_problem(deck, FULL.bars, target, progress, peer_root=root,
-                                          peer_resolutions=FULL.bars_peer)]
+        return pb.bar_problems(deck, FULL.bars, progress, peer_root=root, peer_resolutions=FULL.bars_peer)
     progress.plan(pb.shock_costs(FULL.shock, pb.LIU) + pb.shock_costs(FULL.sod, pb.SOD))
     deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
     return (pb.shock_problem(deck, FULL.shock, progress, pb.LIU)
