@@ -75,6 +75,13 @@ def test_bars_smallest_runs(quick):
     assert by[PEER].errors["interface_stress"] < 0.15
     assert by[PEER].errors["striker_residual"] > 0.2               # measured 0.38
     assert set(by) == {"SPH", "CSPM", "DSPH (paper interface)", "DSPH (contact interface)", "DSPH (Riemann interface, defaults)", PEER}
+    # light onto heavy: our schemes only (the peer's deck has a steel striker), and the
+    # zone's L1 error is at least the error of its mean (the columns hold the same number
+    # of particles, and the mean of |e| >= |the mean of e|)
+    light = _by(quick[1], "bars-aluminium-steel", 25)
+    assert set(light) == set(by) - {PEER}
+    for row in list(light.values()) + list(by.values()):
+        assert row.errors["interface_stress_L1"] >= row.errors["interface_stress"] * (1 - 1e-12), row
 
 
 def test_function_tests_dsph_exact_sph_cspm_not(quick):
