@@ -39,8 +39,12 @@ def test_example_writes_its_metrics_and_meets_the_gas_targets(tmp_path):
 
 
 def test_refresh_names_its_groups(tmp_path):
-    with pytest.raises(ValueError, match="unknown group 'taylor'.*bars.*shock-tubes"):
+    with pytest.raises(ValueError, match="unknown group 'piston'.*bars.*shock-tubes.*taylor"):
+        report.refresh(str(tmp_path), "piston")
+    # a folder without a report stops before any run
+    with pytest.raises(FileNotFoundError, match="no report to refresh"):
         report.refresh(str(tmp_path), "taylor")
+    assert not any(report.REFRESH_GROUPS["taylor"](p) for p in ("bars-steel", "sod"))
     assert report.REFRESH_GROUPS["shock-tubes"]("sod") and report.REFRESH_GROUPS["shock-tubes"]("shock-tube")
     assert not report.REFRESH_GROUPS["shock-tubes"]("bars-steel")
     assert report.REFRESH_GROUPS["bars"]("bars-aluminium") and not report.REFRESH_GROUPS["bars"]("sod")

@@ -307,6 +307,10 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
     from . import failure_report
 
     folder = folder or os.path.join(root, "report")
+    for name in ("results.json", "index.md"):
+        if not os.path.isfile(os.path.join(folder, name)):
+            raise FileNotFoundError(f"report refresh: no report to refresh in {folder} (no {name}); "
+                                    "make it first with `python -m lammps_dsph report`")
     progress = progress or Progress(f"report {group}")
     # the failure section reads the failure examples' results.json: always current
     remade: dict[str, str] = {"Failure models": failure_report.failure_section()}
