@@ -85,14 +85,18 @@ def _total_energy(session: Session) -> float:
     return float(session.lmp.extract_compute("bars_energy", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[5])
 
 
-def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, half_width: float) -> float:
-    """The mean over the particle columns [k dx, (k + 1) dx) inside |x| < half_width of
-    |mean stress of the column / exact - 1|: the zone's error without the cancellation
-    of errors of opposite sign that its mean stress allows."""
+def column_errors(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, keep: np.ndarray) -> dict[int, float]:
+    """Column by column, for the particles where ``keep`` holds: the mean stress of the
+    column [k dx, (k + 1) dx) relative to ``exact``, minus 1 (keys k)."""
     col = np.floor(x / dx).astype(int)
-    inside = np.abs(x) < half_width
-    errors = [abs(float(np.mean(stress[inside & (col == k)])) / exact - 1.0) for k in np.unique(col[inside])]
-    return float(np.mean(errors))
+    return {int(k): float(np.mean(stress[keep & (col == k)])) / exact - 1.0 for k in np.unique(col[keep])}
+
+
+def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, half_width: float) -> float:
+    """The mean over the particle columns inside |x| < half_width of |mean stress of the
+    column / exact - 1|: the zone's error without the cancellation of errors of opposite
+    sign that its mean stress allows."""
+    return float(np.mean(np.abs(list(column_errors(x, stress, dx, exact, np.abs(x) < half_width).values()))))
 
 
 def contact_time(striker: str) -> float:
@@ -188,8 +192,8 @@ def interface_columns(deck: str, n: int, target: str = "aluminium", scheme: str 
         session.run(round(0.25 * contact_time("steel") / dt))
         x = session.atoms("x")[:, 0]
         sig = -session.compute_atom("solid")[:, 1]
-        col = np.floor(x / (L_BAR / n)).astype(int)
-        return {k: float(np.mean(sig[col == k]) / sigma_star - 1.0) for k in range(-columns, columns)}
+        dx = L_BAR / n
+        return column_errors(x, sig, dx, sigma_star, np.abs(x) < columns * dx)
 
     run = run_inprocess(deck, {"n": n, "target": target, "scheme": scheme, "v": v, "tend": 0.3}, measure,
                         label=f"interface columns {target} {scheme} n={n}", quiet=True)

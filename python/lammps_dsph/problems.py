@@ -95,8 +95,8 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
                 striker: str = "steel") -> list[Row]:
     """Identical (steel onto steel) or bimaterial bars; with ``peer_root`` also smd/ulsph
     (examples/bars/in.bars-ulsph, a steel striker only) at ``peer_resolutions``."""
-    if peer_root is not None and striker != "steel":
-        raise ValueError(f"bar_problem: the smd/ulsph deck has a steel striker, not {striker}")
+    if peer_root is not None and striker != PEER_STRIKER:
+        raise ValueError(f"bar_problem: the smd/ulsph deck has a {PEER_STRIKER} striker, not {striker}")
     rows = []
     tend = 1.5 if target == striker else 0.3
     problem = bar_problem_name(striker, target)
@@ -121,13 +121,14 @@ def bar_costs(resolutions: Sequence[int], peer_resolutions: Sequence[int]) -> li
     for striker, target in BAR_PAIRS:
         per_step = 240.0 if striker == target else 48.0
         out += [per_step * n * n * SECONDS_PER_PARTICLE_STEP for n in resolutions] * len(SCHEMES)
-        if striker == "steel":
+        if striker == PEER_STRIKER:
             out += [3 * per_step * n * n * SECONDS_PER_PARTICLE_STEP for n in peer_resolutions]
     return out
 
 
 # the report's bar problems, (striker, target): identical, heavy onto light, light onto heavy
 BAR_PAIRS: tuple[tuple[str, str], ...] = (("steel", "steel"), ("steel", "aluminium"), ("aluminium", "steel"))
+PEER_STRIKER = "steel"   # the only striker of the smd/ulsph deck (examples/bars/in.bars-ulsph)
 
 
 def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer_root: str | None = None,
@@ -135,7 +136,7 @@ def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer
     """The rows of the bar problems of BAR_PAIRS (the peer smd/ulsph for a steel striker)."""
     return [row for striker, target in BAR_PAIRS
             for row in bar_problem(deck, resolutions, target, progress, striker=striker,
-                                   peer_root=peer_root if striker == "steel" else None,
+                                   peer_root=peer_root if striker == PEER_STRIKER else None,
                                    peer_resolutions=peer_resolutions)]
 
 

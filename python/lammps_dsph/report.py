@@ -30,6 +30,7 @@ from .progress import Progress
 from .runs import REPEATS, SHORT_RUN, run_inprocess
 from .workprecision import FLOOR, Problem, Row, figures, pareto, problem_summary, table
 
+BIMATERIAL_BAR_METRICS = ["interface_stress", "interface_stress_L1", "interface_velocity"]
 PROBLEMS = [
     Problem("function-tests-1d", "Function tests, 1D (the paper's set-up refined)", ["value", "gradient"],
             "The paper's eq (7)/(9) tests (examples/function-tests/in.function-tests, `-var k K`): 20K "
@@ -58,14 +59,12 @@ PROBLEMS = [
             "columns of |column mean / exact - 1| (the zone's error without the cancellation of errors of "
             "opposite sign that its mean allows). n = particles per bar.", spacing_label="particle spacing (m)",
             history_label="|striker mean velocity - exact| / v"),
-    Problem("bars-aluminium", "Steel onto aluminium (bimaterial bars)",
-            ["interface_stress", "interface_stress_L1", "interface_velocity"],
+    Problem("bars-aluminium", "Steel onto aluminium (bimaterial bars)", BIMATERIAL_BAR_METRICS,
             "Steel onto 6061 aluminium at 20 m/s: interface stress 243.3 MPa and velocity 14.639 m/s at "
             "t = T/4, the exact answer of the model (finite strain, as for the identical bars; the acoustic "
             "Z1 Z2 v/(Z1+Z2) = 243.1 MPa is 8.2e-4 below it); the errors are measured as for the "
             "identical bars.", spacing_label="particle spacing (m)"),
-    Problem("bars-aluminium-steel", "Aluminium onto steel (light onto heavy)",
-            ["interface_stress", "interface_stress_L1", "interface_velocity"],
+    Problem("bars-aluminium-steel", "Aluminium onto steel (light onto heavy)", BIMATERIAL_BAR_METRICS,
             "6061 aluminium onto steel at 20 m/s, the reverse of the problem above (the striker rebounds): "
             "interface stress and velocity at t = T/4 (T = 2L/c_L of aluminium) against the exact "
             "(finite-strain) answer, measured as for the identical bars. No smd/ulsph column: its deck has "
