@@ -104,6 +104,22 @@ def test_bimaterial_interface_stress_l1_converges_and_beats_sph(striker, target)
     assert l1[1] < sph, (l1, sph)
 
 
+def test_limited_viscosity_lets_the_identical_striker_stop(identical_dsph):
+    """viscosity_reconstruction yes: the viscosity of same-side pairs acts on the van
+    Leer limited reconstructed jump, so an elastic front is not spread by diffusion as it
+    runs up and down the striker.  Against the exact answer (the striker at rest after
+    the contact time) the residual is half the default's at n = 200 and falls with n
+    (measured, residual / v: default 1.97e-2, 1.42e-2, 8.7e-3 at n = 100, 200, 400;
+    limited 9.9e-3, 6.5e-3, 1.2e-3; at n = 200 the same to 3 digits at half the time step)."""
+    limited = {"pairx": "viscosity_reconstruction yes"}
+    r = [run_bars(BARS, n, target="steel", scheme="dsph", variables=limited) for n in (100, 200)]
+    assert all(x.completed for x in r), [x.summary() for x in r]
+    assert abs(r[1].striker_residual) < 0.6 * abs(identical_dsph.striker_residual), (
+        r[1].summary(), identical_dsph.summary())
+    assert abs(r[1].striker_residual) < 0.8 * abs(r[0].striker_residual), [x.summary() for x in r]
+    assert abs(r[1].energy_drift) < 1e-12, r[1].summary()
+
+
 def test_bars_deck_rejects_an_unknown_material(run_deck):
     proc = run_deck("include {}\nrun 0\n".format(BARS), variables={"n": "10", "striker": "copper"})
     assert proc.returncode != 0
@@ -372,6 +388,11 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
      ["Pair sph/solid", "reconstruction yes needs interface riemann"]),
     ("pair_style sph/solid density sum\n", ["Pair sph/solid", "density 'sum' unknown",
                                              "continuity or summation or interface_summation"]),
+    ("pair_style sph/solid viscosity_reconstruction maybe\n",
+     ["Pair sph/solid", "viscosity_reconstruction 'maybe' unknown", "yes or no"]),
+    ("pair_style sph/solid viscosity_reconstruction yes\n"
+     "pair_coeff * * rho0 1 h 0.0012 eos linear 1\nfix i all sph/solid\nrun 0\n",
+     ["Pair sph/solid", "viscosity_reconstruction yes needs a viscosity"]),
     ("pair_style sph/solid hourglass -1\n", ["Pair sph/solid", "hourglass needs a coefficient >= 0, got -1"]),
     ("pair_style sph/solid hourglass\n", ["Pair sph/solid", "keyword hourglass needs"]),
     ("pair_style sph/solid momentum_correction maybe\n",
@@ -644,6 +665,23 @@ def _hg_block(run_deck, keywords, noise):
     return [float(v) for v in line.split()[1:]]
 
 
+def test_limited_viscosity_spares_linear_fields_and_conserves_energy(run_deck):
+    """viscosity_reconstruction yes: Monaghan's viscosity on the limited reconstructed
+    jump.  The corrected gradient is exact for a linear field, so the reconstruction
+    explains the whole jump of every interior pair and no heat is made there, while the
+    plain viscosity heats the same atoms; noise on the velocities is damped (heat > 0);
+    the forces do exactly the work booked as heat."""
+    av = "viscosity 1.0 0 0.1"
+    lim_lin = _hg_block(run_deck, av + " viscosity_reconstruction yes", 0.0)
+    av_lin = _hg_block(run_deck, av, 0.0)
+    lim_noise = _hg_block(run_deck, av + " viscosity_reconstruction yes", 1e-3)
+    assert av_lin[0] > 1e-3, av_lin
+    assert abs(lim_lin[0]) < 1e-12 * av_lin[0], (lim_lin, av_lin)
+    assert lim_noise[0] > 1e-6, lim_noise
+    for net, scale, name in ((lim_lin[1], lim_lin[2], "linear"), (lim_noise[1], lim_noise[2], "noise")):
+        assert abs(net) < 1e-10 * scale, (name, net, scale)
+
+
 def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck):
     """hourglass a: a viscosity on v_ij - (L_i + L_j) x_ij / 2 of same-side pairs.  A
     linear velocity field (compression, shear and rotation) gives it nothing to act on:
@@ -664,7 +702,8 @@ def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck)
 
 
 @pytest.mark.parametrize("scheme,pairx", [("dsph", "hourglass 0.5"), ("dsph_contact", "hourglass 0.5"),
-                                          ("dsph", "density interface_summation")])
+                                          ("dsph", "density interface_summation"),
+                                          ("dsph", "viscosity 0.6 0.6 0.1 viscosity_reconstruction yes")])
 def test_hourglass_and_interface_summation_same_on_more_ranks_newton_off_and_threads(run_deck, scheme, pairx):
     """The hourglass term needs each neighbour's L (forward communication, with B for the
     default's corrected force, alone for the contact interface), the interface summation

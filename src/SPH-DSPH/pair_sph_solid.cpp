@@ -92,7 +92,8 @@ PairSPHSolid::~PairSPHSolid()
 
 /* ----------------------------------------------------------------------
    pair_style sph/solid [density continuity|summation|interface_summation] [scheme Q E]...
-     [viscosity alpha beta eta] [hourglass a] [interface paper|contact|riemann]
+     [viscosity alpha beta eta] [viscosity_reconstruction yes|no] [hourglass a]
+     [interface paper|contact|riemann]
      [contact_velocity yes|no] [interface_tension yes|no]
      [artificial_stress eps n dp] [momentum standard|volume]
      [momentum_correction yes|no] [reconstruction yes|no] [bmax b]
@@ -169,6 +170,9 @@ void PairSPHSolid::settings(int narg, char **arg)
         error->all(FLERR, "{}: viscosity needs alpha >= 0, beta >= 0 and eta > 0, got {} {} {}",
                    STYLE, arg[iarg + 1], arg[iarg + 2], arg[iarg + 3]);
       iarg += 4;
+    } else if (key == "viscosity_reconstruction") {
+      o.viscosity_reconstruction = yesno();
+      iarg += 2;
     } else if (key == "hourglass") {
       need(2, "a coefficient alpha_hg >= 0");
       o.hourglass = number(1);
@@ -243,7 +247,8 @@ void PairSPHSolid::settings(int narg, char **arg)
       iarg += 2;
     } else {
       error->all(FLERR,
-                 "{}: unknown keyword '{}'; expected density, scheme, viscosity, hourglass, interface, "
+                 "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
+                 "hourglass, interface, "
                  "contact_velocity, interface_tension, artificial_stress, momentum, "
                  "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
@@ -440,9 +445,14 @@ void PairSPHSolid::make_plan()
   p.viscosity = o.alpha > 0.0 || o.beta > 0.0;
   p.astress = o.astress_eps > 0.0;
   p.hourglass = o.hourglass > 0.0;
+  p.limited_viscosity = p.viscosity && o.viscosity_reconstruction == 1;
+  if (o.viscosity_reconstruction == 1 && !p.viscosity)
+    error->all(FLERR, "{}: viscosity_reconstruction yes needs a viscosity (keyword viscosity "
+               "alpha beta eta with alpha or beta > 0)", STYLE);
+  p.ghost_velgrad = p.hourglass || p.limited_viscosity;
   // no strength, no artificial stress, an SPH (or summation) density and the SPH
   // energy form: nothing needs the velocity gradient, every term is a pair sum
-  p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.hourglass &&
+  p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.ghost_velgrad &&
       (p.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
   const bool dens = p.continuity;
   const bool estimate_energy = p.energy;
@@ -597,10 +607,11 @@ void PairSPHSolid::compute(int eflag, int vflag)
       if (plan_.yields) check_yield_surface();
       run_pass(&PairSPHSolid::repack_solid_atoms, nall);
     }
-    if (plan_.correction || plan_.hourglass) {
+    if (plan_.correction || plan_.ghost_velgrad) {
       // the neighbours' B for the corrected stress force, their L for the hourglass term
+      // and the limited viscosity
       forward_mode_ = 1;
-      comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.hourglass ? 9 : 0));
+      comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.ghost_velgrad ? 9 : 0));
       forward_mode_ = 0;
     }
     run_pass(momentum_fn_, inum);
@@ -693,7 +704,7 @@ int PairSPHSolid::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    double **state = plan_.hourglass ? fix_->state() : nullptr;
+    double **state = plan_.ghost_velgrad ? fix_->state() : nullptr;
     for (int i = 0; i < n; ++i) {
       if (plan_.correction)
         for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
@@ -711,7 +722,7 @@ void PairSPHSolid::unpack_forward_comm(int n, int first, double *buf)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    double **state = plan_.hourglass ? fix_->state() : nullptr;
+    double **state = plan_.ghost_velgrad ? fix_->state() : nullptr;
     for (int i = first; i < first + n; ++i) {
       if (plan_.correction)
         for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];

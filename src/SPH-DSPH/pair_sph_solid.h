@@ -36,6 +36,7 @@ class PairSPHSolid : public Pair {
     Estimate density = EST_DSPH, strain = EST_DSPH, energy = EST_SPH;
     double alpha = 0.0, beta = 0.0, eta = 0.1;    // Monaghan viscosity
     double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
+    int viscosity_reconstruction = -1;    // Pi on the limited reconstructed jump (-1: no)
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
     int momentum_form = -1;    // -1 auto, 0 standard sigma/rho^2, 1 volume (sigma_i + sigma_j)/(rho_i rho_j)
@@ -61,6 +62,8 @@ class PairSPHSolid : public Pair {
     bool strength = false, yields = false;
     bool viscosity = false, astress = false;
     bool hourglass = false;         // same-side pairs: viscosity on the reconstruction residual
+    bool limited_viscosity = false;    // same-side pairs: Pi on the limited reconstructed jump
+    bool ghost_velgrad = false;     // the momentum pass reads the neighbours' L (hourglass, limited)
     bool clamp = true;              // contact pairs transmit no tension
     bool contact = false;           // contact pairs enter DSPH with an interface velocity
     bool riemann = false;           // ... the acoustic Riemann velocity of pairs in compression

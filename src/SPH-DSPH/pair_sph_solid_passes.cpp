@@ -683,9 +683,9 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
   const bool riemann = pl.riemann, clamp = pl.clamp, av = pl.viscosity, as = pl.astress;
   const bool failure = pl.failure;
   double **bmat = atoms_.bmat, **rstress = atoms_.rstress;
-  const bool hg = pl.hourglass;
+  const bool hg = pl.hourglass, limited = pl.limited_viscosity;
   const double alpha_hg = opt_.hourglass;
-  double **state = hg ? fix_->state() : nullptr;
+  double **state = pl.ghost_velgrad ? fix_->state() : nullptr;
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
@@ -751,7 +751,13 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
         for (int k = 0; k < D; ++k) fs[k] = part_i[k] = part_j[k] = 0.0;
 
       const double ww = ai.w * aj.w, mm = ai.m * aj.m;
-      const double visc = av ? terms::monaghan_pi(vr, rsq, hrow[jtype], eta2, alpha, beta,
+      // the viscosity's approach velocity: the limited reconstructed jump between same-side
+      // atoms (limited), the whole jump otherwise
+      const double vr_av = (limited && same_side)
+          ? terms::limited_approach_velocity<D>(vr, state[i] + column(VELGRAD),
+                                                state[j] + column(VELGRAD), dx)
+          : vr;
+      const double visc = av ? terms::monaghan_pi(vr_av, rsq, hrow[jtype], eta2, alpha, beta,
                                                   0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
                              : 0.0;
       // the hourglass viscosity: same-side pairs, on what a linear field does not explain

@@ -178,6 +178,29 @@ inline double reconstruction_residual(double vr, const double *li, const double 
   return vr - 0.5 * (bilinear<D>(li, dx, dx) + bilinear<D>(lj, dx, dx));
 }
 
+// Approach velocity of the viscosity from a limited linear reconstruction (times r):
+//   a_i = x_ij . L_i x_ij,  a_j = x_ij . L_j x_ij     (the jump each atom's gradient predicts)
+//   phi = 4 a_i a_j / (a_i + a_j)^2  in [0, 1]          (van Leer: 1 when the two agree,
+//                                                        0 when they differ in sign)
+//   vr* = vr - phi (a_i + a_j) / 2,  kept between vr and 0 for an approaching pair,
+//         0 for a receding one
+// so that Monaghan's Pi sees only what a linear field with the two gradients does not
+// explain: 0 in smooth compression (an elastic wave's front once it spans a few atoms, a
+// rigid rotation), the whole jump at a discontinuity or in a pairing (odd-even) mode,
+// whose gradient estimate is ~0.  Pi stays a symmetric pair scalar along x_ij, so the
+// force conserves linear and angular momentum and its heat keeps K + sum m e.
+template <int D>
+inline double limited_approach_velocity(double vr, const double *li, const double *lj,
+                                        const double *dx)
+{
+  if (!(vr < 0.0)) return 0.0;
+  const double ai = bilinear<D>(li, dx, dx), aj = bilinear<D>(lj, dx, dx);
+  const double sum = ai + aj;
+  const double phi = (ai * aj > 0.0) ? 4.0 * ai * aj / (sum * sum) : 0.0;
+  const double rec = vr - 0.5 * phi * sum;
+  return std::min(std::max(rec, vr), 0.0);
+}
+
 // Normal-velocity increment of a linear reconstruction: e . (L d) times f, L^{ab} =
 // dv^a/dx^b row-major 3x3.  With d = x_i - x_j and f = -1/2 it carries u_i = v_i . e
 // from x_i to the pair midpoint, with f = +1/2 it carries u_j there.  The Riemann

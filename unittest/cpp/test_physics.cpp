@@ -655,6 +655,28 @@ static void test_pair_terms()
     check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), monaghan_pi(-2.0, rsq, h, eta2, 0.4, 0.0, 10.0, 4.0), 1e-14),
           "hourglass_pi with L = 0 on an approaching pair is Monaghan's linear term");
   }
+  // limited approach velocity of the viscosity: 0 for a linear field (both gradients
+  // agree with the jump), the whole jump for a pairing mode (L = 0) or when the two
+  // gradients disagree in sign, 0 for a receding pair, never beyond the jump
+  {
+    const double dx[2] = {1.0, 0.0};
+    const double l1[9] = {-2.0, 0, 0, 0, 0, 0, 0, 0, 0};       // du/dx = -2: x . L x = -2
+    const double l3[9] = {-6.0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double lp[9] = {2.0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double zero[9] = {};
+    check(limited_approach_velocity<2>(-2.0, l1, l1, dx) == 0.0, "limited viscosity: a linear field");
+    check(limited_approach_velocity<2>(-2.0, zero, zero, dx) == -2.0, "limited viscosity: L = 0");
+    check(limited_approach_velocity<2>(-2.0, l1, lp, dx) == -2.0, "limited viscosity: opposite gradients");
+    check(limited_approach_velocity<2>(2.0, l1, l1, dx) == 0.0, "limited viscosity: a receding pair");
+    // a_i = -2, a_j = -6: phi = 4 * 12 / 64 = 3/4, vr* = -5 + 3/4 * 4 = -2 (hand value)
+    check(close(limited_approach_velocity<2>(-5.0, l1, l3, dx), -2.0, 1e-15),
+          "limited viscosity: van Leer hand value");
+    // the same gradients on a smaller jump: the reconstruction would overshoot, kept at 0
+    check(limited_approach_velocity<2>(-1.0, l1, l3, dx) == 0.0, "limited viscosity: no sign change");
+    // gradients that predict less than the jump: the rest is viscous
+    check(close(limited_approach_velocity<2>(-8.0, l1, l1, dx), -6.0, 1e-15),
+          "limited viscosity: what the gradients do not explain");
+  }
   // midpoint reconstruction of the normal velocities: for a linear field v = L x + v0 both
   // sides reach the same midpoint value, e . v((x_i + x_j)/2)
   {
