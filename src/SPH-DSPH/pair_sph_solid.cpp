@@ -64,7 +64,7 @@ PairSPHSolid::PairSPHSolid(LAMMPS *lmp) :
   one_coeff = 0;
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 15;    // rho, or B (6, corrected stress force) and L (9, hourglass)
+  comm_forward = 15;    // rho, or B (6, corrected stress force) and L (9, hourglass, limited viscosity)
   comm_reverse = S_MAXCOLS;
 }
 
@@ -171,7 +171,7 @@ void PairSPHSolid::settings(int narg, char **arg)
                    STYLE, arg[iarg + 1], arg[iarg + 2], arg[iarg + 3]);
       iarg += 4;
     } else if (key == "viscosity_reconstruction") {
-      o.viscosity_reconstruction = yesno();
+      o.viscosity_reconstruction = yesno() == 1;
       iarg += 2;
     } else if (key == "hourglass") {
       need(2, "a coefficient alpha_hg >= 0");
@@ -445,8 +445,8 @@ void PairSPHSolid::make_plan()
   p.viscosity = o.alpha > 0.0 || o.beta > 0.0;
   p.astress = o.astress_eps > 0.0;
   p.hourglass = o.hourglass > 0.0;
-  p.limited_viscosity = p.viscosity && o.viscosity_reconstruction == 1;
-  if (o.viscosity_reconstruction == 1 && !p.viscosity)
+  p.limited_viscosity = p.viscosity && o.viscosity_reconstruction;
+  if (o.viscosity_reconstruction && !p.viscosity)
     error->all(FLERR, "{}: viscosity_reconstruction yes needs a viscosity (keyword viscosity "
                "alpha beta eta with alpha or beta > 0)", STYLE);
   p.ghost_velgrad = p.hourglass || p.limited_viscosity;
@@ -609,7 +609,7 @@ void PairSPHSolid::compute(int eflag, int vflag)
     }
     if (plan_.correction || plan_.ghost_velgrad) {
       // the neighbours' B for the corrected stress force, their L for the hourglass term
-      // and the limited viscosity
+      // and the limited viscosity (Plan::ghost_velgrad)
       forward_mode_ = 1;
       comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.ghost_velgrad ? 9 : 0));
       forward_mode_ = 0;

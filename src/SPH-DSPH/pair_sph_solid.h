@@ -36,7 +36,7 @@ class PairSPHSolid : public Pair {
     Estimate density = EST_DSPH, strain = EST_DSPH, energy = EST_SPH;
     double alpha = 0.0, beta = 0.0, eta = 0.1;    // Monaghan viscosity
     double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
-    int viscosity_reconstruction = -1;    // Pi on the limited reconstructed jump (-1: no)
+    bool viscosity_reconstruction = false;    // Pi on the limited reconstructed jump
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
     int momentum_form = -1;    // -1 auto, 0 standard sigma/rho^2, 1 volume (sigma_i + sigma_j)/(rho_i rho_j)
