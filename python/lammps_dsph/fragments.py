@@ -35,6 +35,7 @@ from typing import TypedDict
 
 import numpy as np
 
+from .result_line import ResultLine
 from .session import repo_root, run_lmp
 
 
@@ -131,28 +132,6 @@ def fragments_of(dump: str, dx: float) -> Fragments:
                      failed=int(np.count_nonzero(damage >= 1.0)))
 
 
-def parse_result(stdout: str) -> dict[str, object]:
-    line = next((ln for ln in stdout.splitlines() if ln.startswith("BRITTLE_RESULT")), None)
-    if line is None:
-        raise RuntimeError("no BRITTLE_RESULT line:\n" + stdout[-2000:])
-    words = line.split()[1:]
-    out: dict[str, object] = {}
-    for key, value in zip(words[0::2], words[1::2]):
-        try:
-            out[key] = float(value)
-        except ValueError:
-            out[key] = value
-    return out
-
-
-def _number(result: dict[str, object], key: str) -> float:
-    """A numeric value of the BRITTLE_RESULT line (parse_result)."""
-    value = result[key]
-    if not isinstance(value, float):
-        raise RuntimeError(f"BRITTLE_RESULT: {key} is not a number: {value!r}")
-    return value
-
-
 class RodRun(TypedDict):
     """One run of in.brittle-rod (run_rod): its fragments and the predicted mean size."""
 
@@ -185,14 +164,14 @@ def run_rod(rate: float, seed: int = 1, workdir: str | None = None, **variables:
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    res = parse_result(proc.stdout)
-    rod = Rod(k=_number(res, "k"), m=_number(res, "m"))
-    dx = _number(res, "dx")
+    res = ResultLine.parse(proc.stdout, "BRITTLE_RESULT")
+    rod = Rod(k=res.number("k"), m=res.number("m"))
+    dx = res.number("dx")
     frag = fragments_of(os.path.join(out, "final.dump"), dx)
-    delay = _number(res, "h") / rod.c_grow
+    delay = res.number("h") / rod.c_grow
     n_closed = fractures_per_length_closed(rod, rate)
     n_delay = fractures_per_length(rod, rate, delay)
-    return {"rate": rate, "seed": seed, "cfl": _number(res, "cfl"), "dx": dx, "n": int(_number(res, "n")),
+    return {"rate": rate, "seed": seed, "cfl": res.number("cfl"), "dx": dx, "n": res.integer("n"),
             "wall_s": wall, "count": frag.count, "failed": frag.failed,
             "mean_size": frag.mean_size, "interior_mean_size": frag.interior_mean,
             "sizes": frag.sizes, "predicted_size": 1.0 / n_closed,

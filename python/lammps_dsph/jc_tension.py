@@ -23,34 +23,13 @@ import tempfile
 import time
 from collections.abc import Sequence
 
+from .result_line import ResultLine
 from .session import repo_root, run_lmp
 
 
 def jc_failure_strain(D1: float, D2: float, D3: float, triaxiality: float) -> float:
     """eps_f = D1 + D2 exp(D3 sigma*) (rate and temperature terms off)."""
     return D1 + D2 * math.exp(D3 * triaxiality)
-
-
-def parse_result(stdout: str) -> dict[str, object]:
-    line = next((ln for ln in stdout.splitlines() if ln.startswith("JC_RESULT")), None)
-    if line is None:
-        raise RuntimeError("no JC_RESULT line:\n" + stdout[-3000:])
-    words = line.split()[1:]
-    out: dict[str, object] = {}
-    for key, value in zip(words[0::2], words[1::2]):
-        try:
-            out[key] = float(value)
-        except ValueError:
-            out[key] = value
-    return out
-
-
-def _number(result: dict[str, object], key: str) -> float:
-    """A numeric value of the JC_RESULT line (parse_result)."""
-    value = result[key]
-    if not isinstance(value, float):
-        raise RuntimeError(f"JC_RESULT: {key} is not a number: {value!r}")
-    return value
 
 
 def run_bar(ny: int = 6, cfl: float = 0.3, workdir: str | None = None, nprocs: int = 1,
@@ -64,9 +43,9 @@ def run_bar(ny: int = 6, cfl: float = 0.3, workdir: str | None = None, nprocs: i
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    r = parse_result(proc.stdout)
-    out = {k: _number(r, k) for k in ("ny", "cfl", "rate", "D1", "D2", "D3", "epsf_exact", "nfailed", "epsp_fail",
-                                      "triax_fail", "x_fail", "strain_bar", "triax", "epsp_inner")}
+    r = ResultLine.parse(proc.stdout, "JC_RESULT")
+    out = {k: r.number(k) for k in ("ny", "cfl", "rate", "D1", "D2", "D3", "epsf_exact", "nfailed", "epsp_fail",
+                                    "triax_fail", "x_fail", "strain_bar", "triax", "epsp_inner")}
     out["epsf_at_measured_triaxiality"] = jc_failure_strain(out["D1"], out["D2"], out["D3"], out["triax_fail"])
     out["error"] = out["epsp_fail"] / jc_failure_strain(out["D1"], out["D2"], out["D3"], 1.0 / 3.0) - 1.0
     out["wall_s"] = wall

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from .progress import Progress
 
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
+from .result_line import ResultLine
 from .session import repo_root, run_lmp
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
@@ -70,29 +71,6 @@ def read_profile(path: str) -> Profile:
     rows = rows[rows[:, 1] > 0]  # columns with atoms
     return Profile(column=rows[:, 0].astype(int), x=rows[:, 2], sigma_xx=rows[:, 3], u=rows[:, 4],
                    von_mises=rows[:, 5], plastic_strain=rows[:, 6])
-
-
-def parse_result(stdout: str) -> dict[str, object]:
-    """The key/value pairs of the deck's PISTON_RESULT line."""
-    line = next((ln for ln in stdout.splitlines() if ln.startswith("PISTON_RESULT")), None)
-    if line is None:
-        raise RuntimeError("no PISTON_RESULT line in the output:\n" + stdout[-2000:])
-    words = line.split()[1:]
-    out: dict[str, object] = {}
-    for key, value in zip(words[0::2], words[1::2]):
-        try:
-            out[key] = float(value)
-        except ValueError:
-            out[key] = value
-    return out
-
-
-def _number(result: dict[str, object], key: str) -> float:
-    """A numeric value of the PISTON_RESULT line (parse_result)."""
-    value = result[key]
-    if not isinstance(value, float):
-        raise RuntimeError(f"PISTON_RESULT: {key} is not a number: {value!r}")
-    return value
 
 
 def window_mean(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> tuple[float, int]:
@@ -273,10 +251,10 @@ def run_piston(n: int, scheme: str = "dsph", cfl: float = 0.3, join: str = "cont
             errors = [ln for ln in (proc.stdout + proc.stderr).splitlines() if "ERROR" in ln]
             run.error = errors[0] if errors else f"lmp exited with {proc.returncode}"
             return run
-        result = parse_result(proc.stdout)
-        run.steps = int(_number(result, "steps"))
+        result = ResultLine.parse(proc.stdout, "PISTON_RESULT")
+        run.steps = result.integer("steps")
         run.profile = read_profile(os.path.join(where, "profile.txt"))
-        run.metrics = measure(run.profile, _number(result, "time"), sol)
+        run.metrics = measure(run.profile, result.number("time"), sol)
     return run
 
 

@@ -40,6 +40,7 @@ from typing import TypedDict
 import numpy as np
 from numpy.typing import NDArray
 
+from .result_line import ResultLine
 from .session import repo_root, run_lmp
 
 D_FLYER = 0.002  # must match examples/spall/in.spall
@@ -86,29 +87,7 @@ def deck_path() -> str:
     return os.path.join(repo_root(), "examples", "spall", "in.spall")
 
 
-def parse_result(stdout: str) -> dict[str, object]:
-    line = next((ln for ln in stdout.splitlines() if ln.startswith("SPALL_RESULT")), None)
-    if line is None:
-        raise RuntimeError("no SPALL_RESULT line:\n" + stdout[-3000:])
-    words = line.split()[1:]
-    out: dict[str, object] = {}
-    for key, value in zip(words[0::2], words[1::2]):
-        try:
-            out[key] = float(value)
-        except ValueError:
-            out[key] = value
-    return out
-
-
-def _number(result: dict[str, object], key: str) -> float:
-    """A numeric value of the SPALL_RESULT line (parse_result)."""
-    value = result[key]
-    if not isinstance(value, float):
-        raise RuntimeError(f"SPALL_RESULT: {key} is not a number: {value!r}")
-    return value
-
-
-def _run(work: str, tag: str, variables: Mapping[str, object]) -> tuple[dict[str, object], NDArray[np.float64], float]:
+def _run(work: str, tag: str, variables: Mapping[str, object]) -> tuple[ResultLine, NDArray[np.float64], float]:
     out = os.path.join(work, tag)
     var = dict(variables)
     var["out"] = out
@@ -117,7 +96,7 @@ def _run(work: str, tag: str, variables: Mapping[str, object]) -> tuple[dict[str
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    res = parse_result(proc.stdout)
+    res = ResultLine.parse(proc.stdout, "SPALL_RESULT")
     hist = np.loadtxt(os.path.join(out, "freesurface.txt"))
     return res, hist, wall
 
@@ -130,8 +109,8 @@ def measure_run(n: int, cfl: float, limit: float = 400e6, criterion: str = "prin
     var: dict[str, object] = {"n": n, "cfl": cfl, "v": v, "criterion": criterion, "limit": limit, "profile": profile}
     var.update(extra)
     res, hist, wall = _run(work, tag, var)
-    d, cL, rho0, dt = _number(res, "d"), _number(res, "cL"), _number(res, "rho0"), _number(res, "dt")
-    K, G = _number(res, "K"), _number(res, "G")
+    d, cL, rho0, dt = res.number("d"), res.number("cL"), res.number("rho0"), res.number("dt")
+    K, G = res.number("K"), res.number("G")
     t = hist[:, 0] * dt * cL / d
     u, dmax, nfail, xsum = hist[:, 1], hist[:, 2], hist[:, 3], hist[:, 4]
     if not np.any(dmax >= 1.0):
