@@ -35,35 +35,33 @@ from typing import TypedDict
 
 import numpy as np
 
+from .materials import Elastic
 from .result_line import ResultLine
 from .session import repo_root, run_lmp
+
+GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 
 
 @dataclass
 class Rod:
     """The material and flaws of examples/brittle-rod/in.brittle-rod (SI)."""
 
-    rho0: float = 2500.0
-    E: float = 70e9
-    nu: float = 0.22
+    material: Elastic = GLASS
     k: float = 1e19
     m: float = 6.0
 
     @property
-    def K(self) -> float:
-        return self.E / (3.0 * (1.0 - 2.0 * self.nu))
-
-    @property
-    def G(self) -> float:
-        return self.E / (2.0 * (1.0 + self.nu))
+    def E(self) -> float:
+        return self.material.E
 
     @property
     def M(self) -> float:
-        return self.K + 4.0 * self.G / 3.0
+        """The 1D-strain (P-wave) modulus K + 4G/3."""
+        return self.material.rho * self.material.c_long ** 2
 
     @property
     def c_long(self) -> float:
-        return math.sqrt(self.M / self.rho0)
+        return self.material.c_long
 
     @property
     def c_grow(self) -> float:
