@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+
 import pytest
 from lammps_dsph.result_line import ResultLine
 
@@ -46,3 +48,11 @@ def test_bad_values_name_the_tag_and_the_key(key: str, call: str, message: str) 
 def test_a_key_without_value_is_an_error() -> None:
     with pytest.raises(RuntimeError, match="SPALL_RESULT: key 'steps' has no value"):
         ResultLine.parse("SPALL_RESULT d 1 steps\n", "SPALL_RESULT")
+
+
+def test_a_failed_run_is_reported_with_its_output_not_parsed() -> None:
+    ok = subprocess.CompletedProcess(["lmp"], 0, stdout=OUTPUT, stderr="")
+    assert ResultLine.of_process(ok, "SPALL_RESULT").number("d") == 0.002
+    failed = subprocess.CompletedProcess(["lmp"], 1, stdout=OUTPUT, stderr="ERROR: Pair sph/solid: bad\n")
+    with pytest.raises(RuntimeError, match=r"(?s)the deck exited with 1:.*ERROR: Pair sph/solid: bad"):
+        ResultLine.of_process(failed, "SPALL_RESULT")

@@ -56,8 +56,7 @@ class Rod:
 
     @property
     def M(self) -> float:
-        """The 1D-strain (P-wave) modulus K + 4G/3."""
-        return self.material.rho * self.material.c_long ** 2
+        return self.material.M
 
     @property
     def c_long(self) -> float:
@@ -160,9 +159,7 @@ def run_rod(rate: float, seed: int = 1, workdir: str | None = None, **variables:
     t0 = time.perf_counter()
     proc = run_lmp(deck, variables=var, cwd=work)
     wall = time.perf_counter() - t0
-    if proc.returncode != 0:
-        raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    res = ResultLine.parse(proc.stdout, "BRITTLE_RESULT")
+    res = ResultLine.of_process(proc, "BRITTLE_RESULT")
     rod = Rod(k=res.number("k"), m=res.number("m"))
     dx = res.number("dx")
     frag = fragments_of(os.path.join(out, "final.dump"), dx)

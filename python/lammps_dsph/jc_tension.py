@@ -41,9 +41,7 @@ def run_bar(ny: int = 6, cfl: float = 0.3, workdir: str | None = None, nprocs: i
     t0 = time.perf_counter()
     proc = run_lmp(deck, nprocs=nprocs, variables=var, cwd=work)
     wall = time.perf_counter() - t0
-    if proc.returncode != 0:
-        raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    r = ResultLine.parse(proc.stdout, "JC_RESULT")
+    r = ResultLine.of_process(proc, "JC_RESULT")
     out = {k: r.number(k) for k in ("ny", "cfl", "rate", "D1", "D2", "D3", "epsf_exact", "nfailed", "epsp_fail",
                                     "triax_fail", "x_fail", "strain_bar", "triax", "epsp_inner")}
     out["epsf_at_measured_triaxiality"] = jc_failure_strain(out["D1"], out["D2"], out["D3"], out["triax_fail"])

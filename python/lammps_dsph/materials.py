@@ -30,8 +30,13 @@ class Elastic:
         return math.sqrt(self.K / self.rho)
 
     @property
+    def M(self) -> float:
+        """The 1D-strain (P-wave) modulus K + 4G/3."""
+        return self.K + 4.0 * self.G / 3.0
+
+    @property
     def c_long(self) -> float:
-        return math.sqrt((self.K + 4.0 * self.G / 3.0) / self.rho)
+        return math.sqrt(self.M / self.rho)
 
     @property
     def impedance(self) -> float:

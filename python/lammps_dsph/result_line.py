@@ -10,6 +10,7 @@ and gives the values by key: numbers as floats, anything else as text.
 
 from __future__ import annotations
 
+import subprocess
 from dataclasses import dataclass, field
 
 
@@ -40,11 +41,23 @@ class ResultLine:
                 values[key] = text
         return cls(tag, values)
 
-    def number(self, key: str) -> float:
-        """A numeric value; RuntimeError naming the tag and key if it is missing or text."""
+    @classmethod
+    def of_process(cls, proc: subprocess.CompletedProcess[str], tag: str) -> ResultLine:
+        """The result line of a finished deck run; RuntimeError with the tails of its output
+        and error streams when it did not exit with 0."""
+        if proc.returncode != 0:
+            raise RuntimeError(f"the deck exited with {proc.returncode}:\n"
+                               + proc.stdout[-3000:] + proc.stderr[-2000:])
+        return cls.parse(proc.stdout, tag)
+
+    def _value(self, key: str) -> float | str:
         if key not in self.values:
             raise RuntimeError(f"{self.tag}: no key {key!r} (keys: {', '.join(self.values)})")
-        value = self.values[key]
+        return self.values[key]
+
+    def number(self, key: str) -> float:
+        """A numeric value; RuntimeError naming the tag and key if it is missing or text."""
+        value = self._value(key)
         if not isinstance(value, float):
             raise RuntimeError(f"{self.tag}: {key} is not a number: {value!r}")
         return value
@@ -58,7 +71,5 @@ class ResultLine:
 
     def text(self, key: str) -> str:
         """A value as the deck printed it (numbers in Python's float form)."""
-        if key not in self.values:
-            raise RuntimeError(f"{self.tag}: no key {key!r} (keys: {', '.join(self.values)})")
-        value = self.values[key]
+        value = self._value(key)
         return value if isinstance(value, str) else repr(value)

@@ -94,9 +94,7 @@ def _run(work: str, tag: str, variables: Mapping[str, object]) -> tuple[ResultLi
     t0 = time.perf_counter()
     proc = run_lmp(deck_path(), variables=var, cwd=work)
     wall = time.perf_counter() - t0
-    if proc.returncode != 0:
-        raise RuntimeError(proc.stdout[-3000:] + proc.stderr[-2000:])
-    res = ResultLine.parse(proc.stdout, "SPALL_RESULT")
+    res = ResultLine.of_process(proc, "SPALL_RESULT")
     hist = np.loadtxt(os.path.join(out, "freesurface.txt"))
     return res, hist, wall
 
