@@ -179,6 +179,13 @@ void PairSPHSolid::settings(int narg, char **arg)
       if (!(o.hourglass >= 0.0))
         error->all(FLERR, "{}: hourglass needs a coefficient >= 0, got {}", STYLE, arg[iarg + 1]);
       iarg += 2;
+    } else if (key == "stress_diffusion") {
+      need(2, "a coefficient kappa >= 0");
+      o.stress_diffusion = number(1);
+      if (!(o.stress_diffusion >= 0.0))
+        error->all(FLERR, "{}: stress_diffusion needs a coefficient >= 0, got {}", STYLE,
+                   arg[iarg + 1]);
+      iarg += 2;
     } else if (key == "interface") {
       static const InterfaceModel models[3] = {InterfaceModel::PAPER, InterfaceModel::CONTACT,
                                                InterfaceModel::RIEMANN};
@@ -248,7 +255,7 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
-                 "hourglass, interface, "
+                 "hourglass, stress_diffusion, interface, "
                  "contact_velocity, interface_tension, artificial_stress, momentum, "
                  "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
@@ -445,6 +452,7 @@ void PairSPHSolid::make_plan()
   p.viscosity = o.alpha > 0.0 || o.beta > 0.0;
   p.astress = o.astress_eps > 0.0;
   p.hourglass = o.hourglass > 0.0;
+  p.stress_diffusion = o.stress_diffusion > 0.0;
   p.limited_viscosity = p.viscosity && o.viscosity_reconstruction;
   if (o.viscosity_reconstruction && !p.viscosity)
     error->all(FLERR, "{}: viscosity_reconstruction yes needs a viscosity (keyword viscosity "
@@ -453,6 +461,7 @@ void PairSPHSolid::make_plan()
   // no strength, no artificial stress, an SPH (or summation) density and the SPH
   // energy form: nothing needs the velocity gradient, every term is a pair sum
   p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.ghost_velgrad &&
+      !p.stress_diffusion &&
       (p.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
   const bool dens = p.continuity;
   const bool estimate_energy = p.energy;
@@ -500,7 +509,7 @@ template <int D, bool HALF> void PairSPHSolid::select_for()
   momentum_fn_ = &PairSPHSolid::momentum_pass<D, HALF>;
   finish_fn_ = &PairSPHSolid::gradient_finish<D>;
   fluid_fn_ = plan_.fused_fluid ? &PairSPHSolid::fluid_pass<D, HALF> : nullptr;
-  grad_width_ = Slots<D>::width(plan_.any_contact);
+  grad_width_ = Slots<D>::width(plan_.any_contact, plan_.stress_diffusion);
 }
 
 void PairSPHSolid::select_passes()
@@ -520,7 +529,10 @@ void PairSPHSolid::select_passes()
 void PairSPHSolid::grow_peratom()
 {
   AtomScratch &a = atoms_;
-  if (atom->nmax <= a.nmax && (!plan_.correction || a.bmat)) return;
+  // the pair sums of this run's passes: the widest row (density pass: 3 columns)
+  const int cols = std::max(grad_width_, 3);
+  if (atom->nmax <= a.nmax && (!plan_.correction || a.bmat) && cols <= a.sums_cols) return;
+  a.sums_cols = std::max(a.sums_cols, cols);
   a.nmax = std::max(a.nmax, atom->nmax);
   const int n = a.nmax;
   memory->destroy(a.bmat);
@@ -530,7 +542,7 @@ void PairSPHSolid::grow_peratom()
     memory->create(a.bscale, n, "sph/solid:bscale");
     for (int i = 0; i < n; ++i) a.bscale[i] = opt_.bmax;    // until the first force evaluation
   }
-  memory->grow(sums_, n * (int) S_MAXCOLS, "sph/solid:sums");
+  memory->grow(sums_, n * a.sums_cols, "sph/solid:sums");
   memory->grow(a.mass, n, "sph/solid:mass");
   memory->grow(a.imass, n, "sph/solid:imass");
   memory->grow(a.rstress, n, 6, "sph/solid:rstress");
@@ -899,7 +911,7 @@ void PairSPHSolid::read_restart(FILE *fp)
 
 double PairSPHSolid::memory_usage()
 {
-  return (double) atoms_.nmax * (18 + 6 * (plan_.correction ? 1 : 0) + S_MAXCOLS) * sizeof(double) +
+  return (double) atoms_.nmax * (18 + 6 * (plan_.correction ? 1 : 0) + atoms_.sums_cols) * sizeof(double) +
       (double) pair_dwr_.capacity() * (sizeof(double) + sizeof(int) + sizeof(char)) +
       (double) pair_offset_.capacity() * sizeof(size_t) +
       (double) fluid_atoms_.capacity() * sizeof(FluidAtom) +

@@ -36,6 +36,7 @@ class PairSPHSolid : public Pair {
     Estimate density = EST_DSPH, strain = EST_DSPH, energy = EST_SPH;
     double alpha = 0.0, beta = 0.0, eta = 0.1;    // Monaghan viscosity
     double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
+    double stress_diffusion = 0.0;    // diffusion of the stress's reconstruction residual
     bool viscosity_reconstruction = false;    // Pi on the limited reconstructed jump
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
@@ -64,6 +65,7 @@ class PairSPHSolid : public Pair {
     bool hourglass = false;         // same-side pairs: viscosity on the reconstruction residual
     bool limited_viscosity = false;    // same-side pairs: Pi on the limited reconstructed jump
     bool ghost_velgrad = false;     // the momentum pass reads the neighbours' L (hourglass, limited)
+    bool stress_diffusion = false;  // same-side pairs: diffuse the stress residual (as a strain)
     bool clamp = true;              // contact pairs transmit no tension
     bool contact = false;           // contact pairs enter DSPH with an interface velocity
     bool riemann = false;           // ... the acoustic Riemann velocity of pairs in compression
@@ -143,6 +145,7 @@ class PairSPHSolid : public Pair {
   // the owners' communicated state (rho, S, B) through the equation of state.
   struct AtomScratch {
     int nmax = 0;
+    int sums_cols = 0;                    // the columns of a row of sums_ allocated
     double *p = nullptr, *c = nullptr;    // pressure, longitudinal sound speed
     double *volume = nullptr;             // V = m/rho
     double *impedance = nullptr;          // Z = rho c
@@ -175,9 +178,14 @@ class PairSPHSolid : public Pair {
     static constexpr int G = 0, A = D * D, RHODOT = A + NA, NFAR = RHODOT + 1;
     static constexpr int GFAR = NFAR + 1, AFAR = GFAR + D * D, GCON = AFAR + NA,
                          ACON = GCON + D * D, ALL = ACON + NA;
-    static constexpr int width(bool far) { return far ? ALL : GFAR; }
+    // stress diffusion: sum V F dsigma (NA), sum V F x_ji (D), sum V dsigma grad W (NA D)
+    static constexpr int SLAP = ALL, SXR = SLAP + NA, SGRAD = SXR + D, EXT = SGRAD + NA * D;
+    static constexpr int width(bool far, bool diffusion = false)
+    {
+      return diffusion ? EXT : (far ? ALL : GFAR);
+    }
   };
-  enum { S_MW = 0, S_VW = 1, S_NDENSITY = 2, S_MAXCOLS = Slots<3>::ALL };
+  enum { S_MW = 0, S_VW = 1, S_NDENSITY = 2, S_MAXCOLS = Slots<3>::EXT };
   double *sums_;
   int sums_width_;    // the columns of a row (and communicated) this pass
   int grad_width_;    // the row width of the gradient pass
@@ -246,6 +254,7 @@ class PairSPHSolid : public Pair {
   template <int D, bool HALF> void gradient_sums(int iifrom, int iito);
   template <int D> double gradient_finish(int iifrom, int iito);
   template <int D> double trace_divergence(const double *sums, Estimate est, bool far) const;
+  template <int D> void stress_diffusion_strain(int i, const double *sums, double e[3][3]) const;
   template <int D, bool HALF> void momentum_pass(int iifrom, int iito);
   template <int D, bool HALF> void fluid_pass(int iifrom, int iito);
 

@@ -325,6 +325,7 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
   const SolidAtom *rec = solid_atoms_.data();
   const bool sph_rho = plan_.sph_rho, contact = plan_.contact, riemann = plan_.riemann;
   const bool volume_form = plan_.volume_form, failure = plan_.failure;
+  const bool diffusion = plan_.stress_diffusion;
   // the last step's L of each atom (owned and ghosts) for the riemann reconstruction
   double **lastl = plan_.reconstruct ? fix_->state() : nullptr;
 
@@ -371,6 +372,24 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       if (failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : same[jtype]) {
         terms::add_gradient<D>(gs, as, wi, dv, dx);
         if (jsum) terms::add_gradient<D>(sj + S::G, sj + S::A, wj, dv, dx);
+        if (diffusion) {
+          // sigma_j - sigma_i (t is sigma / rho^2 in the standard form)
+          const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
+          const double scj = volume_form ? 1.0 : aj.rho * aj.rho;
+          double dsig[S::NA], mdx[D];
+          for (int c = 0; c < S::NA; ++c) {
+            const int v = terms::plane_component<D>(c);
+            dsig[c] = aj.t[v] * scj - ai.t[v] * sci;
+          }
+          terms::add_stress_diffusion<D>(si + S::SLAP, si + S::SXR, si + S::SGRAD, aj.V, dwr, dsig,
+                                         dx);
+          if (jsum) {
+            for (int c = 0; c < S::NA; ++c) dsig[c] = -dsig[c];
+            for (int k = 0; k < D; ++k) mdx[k] = -dx[k];
+            terms::add_stress_diffusion<D>(sj + S::SLAP, sj + S::SXR, sj + S::SGRAD, voli, dwr,
+                                           dsig, mdx);
+          }
+        }
       } else {
         terms::add_gradient<D>(si + S::GFAR, si + S::AFAR, wi, dv, dx);
         si[S::NFAR] += 1.0;
@@ -511,6 +530,39 @@ enum { L_SPH = 0, L_CSPM = 1, L_DSPH = 2, L_DSPH_SAME = 3, L_COUNT = 4 };
 }    // namespace
 
 /* ----------------------------------------------------------------------
+   stress diffusion (stress_diffusion kappa): the stress rate
+     dsigma_i/dt = kappa c_i h_i R_i,   R_i = lap_i - (grad sigma_i) . xr_i
+   (sph_pair_terms.h, add_stress_diffusion) with grad sigma_i = (sum V dsigma grad W) A^-1
+   over the same side, returned as the strain rate of the material's elastic moduli,
+   so that it enters the density and the deviatoric stress as a strain would
+------------------------------------------------------------------------- */
+
+template <int D>
+void PairSPHSolid::stress_diffusion_strain(int i, const double *s, double e[3][3]) const
+{
+  using S = Slots<D>;
+  double g[D][D], a[D][D], inv[D][D];
+  get_ga<D>(s, S::G, S::A, g, a);
+  if (invert_correction<D>(a, inv, opt_.rcond) != CORRECTION_OK) return;
+  const int itype = atom->type[i];
+  const Material &mat = materials_[itype];
+  const double h = hpair_[(size_t) itype * (atom->ntypes + 1) + itype];
+  const double rate = opt_.stress_diffusion * atoms_.c[i] * h;
+  double sdot[S::NA];
+  for (int c = 0; c < S::NA; ++c) {
+    double r = s[S::SLAP + c];
+    for (int q = 0; q < D; ++q) {
+      double grad = 0.0;
+      for (int k = 0; k < D; ++k) grad += s[S::SGRAD + c * D + k] * inv[k][q];
+      r -= grad * s[S::SXR + q];
+    }
+    sdot[c] = rate * r;
+  }
+  const double M = atom->rho[i] * atoms_.c[i] * atoms_.c[i];
+  terms::strain_rate_of_stress_rate<D>(sdot, M, mat.strength.G, e);
+}
+
+/* ----------------------------------------------------------------------
    the estimates of L from the sums, on owned atoms: the strain-scheme L for
    the stress update, drho/dt, the CSPM/DSPH energy rate and B of the
    corrected stress force; returns the number of atoms whose correction
@@ -530,6 +582,7 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
   // the strain rate of the riemann interface: DSPH over the same side only
   const int strain_l = (ss == EST_DSPH && !pl.strain_contact && pl.riemann) ? (int) L_DSPH_SAME : (int) ss;
   const bool need_same = strain_l == L_DSPH_SAME;
+  const bool diffusion = pl.stress_diffusion;
   double **bmat = pl.correction ? atoms_.bmat : nullptr;
   const double bmax = pl.correction ? opt_.bmax : 0.0;
   double fallbacks = 0.0;
@@ -604,10 +657,19 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
       atoms_.bscale[i] = lb[bc];
     }
 
+    // the strain rate of the stress diffusion: what the strain and density updates add,
+    // not the energy (the diffusion does no work: it moves stored energy into heat)
+    double ediff[3][3] = {};
+    double trdiff = 0.0;
+    if (diffusion) {
+      stress_diffusion_strain<D>(i, s, ediff);
+      for (int k = 0; k < D; ++k) trdiff += ediff[k][k];
+    }
+
     // strain-scheme velocity gradient for the stress update (3x3, zero in z for 2D)
     double *Ls = state[i] + column(VELGRAD);
     for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) Ls[3 * p + q] = L[strain_l][p][q];
+      for (int q = 0; q < 3; ++q) Ls[3 * p + q] = L[strain_l][p][q] + ediff[p][q];
     state[i][column(FLAG)] = flag;
 
     // continuity: drho/dt = -rho tr(L) (CSPM/DSPH) or the SPH sum
@@ -626,6 +688,7 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
       // strain of the material (else the atoms of a debris cloud thin out without bound)
       if (failed && drho[i] < drho_before && rho[i] <= materials_[atom->type[i]].rho0)
         drho[i] = drho_before;
+      drho[i] -= rho[i] * trdiff;
     }
 
     // energy, CSPM/DSPH form: de/dt = sigma : eps_dot / rho

@@ -236,6 +236,66 @@ inline double hourglass_pi(double delta_r, double rsq, double h, double eta2, do
   return -alpha_hg * cbar * h * delta_r / ((rsq + eta2 * h * h) * rhobar);
 }
 
+// The NA = D(D+1)/2 components of a symmetric tensor in the D-plane, as indices of the
+// 6-vector layout: xx (1D); xx, yy, xy (2D); all six (3D)
+template <int D> constexpr int plane_component(int c)
+{
+  return (D == 2 && c == 2) ? 3 : c;
+}
+// and the in-plane index of component (a, b)
+template <int D> constexpr int in_plane(int a, int b)
+{
+  return (D == 2 && a != b) ? 2 : voigt(a, b);
+}
+
+// Stress diffusion on the linear-reconstruction residual (same-side pairs), the sums
+// of atom i over its neighbours j (x_ji = x_j - x_i = -dx, F_ij = -2 dW/dr / r > 0),
+// for the NA in-plane components c of sigma:
+//   lap += V_j F_ij (sigma_j - sigma_i)      xr += V_j F_ij x_ji
+//   grad += V_j (sigma_j - sigma_i) grad_i W  (corrected with A^-1 in the finish)
+// so that R_i = lap - (grad sigma_i) . xr = sum_j V_j F_ij [sigma_j - sigma_i -
+// grad sigma_i . x_ji] is 0 for every linear stress field, whatever the support (a
+// free surface, an interface's one side), ~ lap sigma for a smooth one, and the whole
+// jump of an odd-even pattern, which no pair force can see (such a pattern is
+// mirror-symmetric about every atom of a uniform lattice).
+template <int D>
+inline void add_stress_diffusion(double *lap, double *xr, double *grad, double v, double dwr,
+                                 const double *dsig, const double *dx)
+{
+  constexpr int NA = D * (D + 1) / 2;
+  const double f = -2.0 * v * dwr;
+  for (int c = 0; c < NA; ++c) {
+    lap[c] += f * dsig[c];
+    const double g = v * dwr * dsig[c];
+    for (int k = 0; k < D; ++k) grad[c * D + k] += g * dx[k];
+  }
+  for (int k = 0; k < D; ++k) xr[k] -= f * dx[k];
+}
+
+// The strain rate (D x D block of e) whose isotropic elastic stress rate in the D-plane
+// is sdot (6-vector), with M = lambda + 2G (P-wave modulus) and shear modulus G:
+//   sdot_ab = lambda tr_D(e) delta_ab + 2 G e_ab
+//   => tr_D(e) = tr_D(sdot) / (D lambda + 2 G),  e_ab = (sdot_ab - lambda tr_D(e) delta_ab) / (2 G)
+// and for G = 0 (no strength) the isotropic e = tr_D(sdot) / (D^2 lambda) I
+// (sdot holds the NA in-plane components, in the order of plane_component)
+template <int D>
+inline void strain_rate_of_stress_rate(const double *sdot, double M, double G, double e[3][3])
+{
+  const double lambda = M - 2.0 * G;
+  double tr = 0.0;
+  for (int a = 0; a < D; ++a) tr += sdot[a];    // xx, yy, zz come first
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) e[a][b] = 0.0;
+  if (!(G > 0.0)) {
+    for (int a = 0; a < D; ++a) e[a][a] = tr / (D * D * lambda);
+    return;
+  }
+  const double tre = tr / (D * lambda + 2.0 * G);
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b)
+      e[a][b] = (sdot[in_plane<D>(a, b)] - (a == b ? lambda * tre : 0.0)) / (2.0 * G);
+}
+
 // Pair work of the stress term (SPH energy form), what i and j receive:
 //   plain:      E_i = E_j = -1/2 w_i w_j f . v_ij        (f = (t_i + t_j) grad W)
 //   corrected:  E_i = -w_i w_j out_i . v_ij,  E_j = -w_i w_j out_j . v_ij

@@ -655,6 +655,69 @@ static void test_pair_terms()
     check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), monaghan_pi(-2.0, rsq, h, eta2, 0.4, 0.0, 10.0, 4.0), 1e-14),
           "hourglass_pi with L = 0 on an approaching pair is Monaghan's linear term");
   }
+  // stress diffusion: the residual R = lap - grad . xr of a linear stress field is 0 on a
+  // one-sided (truncated) support; an odd-even pattern gives the whole jump; the strain
+  // rate of a stress rate gives that stress rate back through lambda tr(e) I + 2 G e
+  {
+    const double h = 0.6;
+    const double g[3] = {0.7, -0.3, 0.2};    // sigma_c(x) = s0_c + g_c x + 0.5 g_c y
+    double lap[3] = {}, xr[2] = {}, grad[6] = {}, a[3] = {};
+    double lap_oe[3] = {}, xr_oe[2] = {}, grad_oe[6] = {}, a_oe[3] = {};
+    // atom i at the origin: the linear field over one side only (ix <= 0), the odd-even
+    // columns over the whole support (their gradient estimate is 0 by symmetry)
+    for (int ix = -2; ix <= 2; ++ix)
+      for (int iy = -2; iy <= 2; ++iy) {
+        if (ix == 0 && iy == 0) continue;
+        const double xj[2] = {0.5 * ix, 0.5 * iy};
+        const double dx[2] = {-xj[0], -xj[1]};
+        const double r = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+        if (r >= 2.0 * h) continue;
+        const double dwr = -(2.0 * h - r) / r;    // any dW/dr < 0 does for the identity
+        double dsig[3], dsig_oe[3];
+        for (int c = 0; c < 3; ++c) {
+          dsig[c] = g[c] * (xj[0] + 0.5 * xj[1]);
+          dsig_oe[c] = (ix % 2 != 0) ? -2.0 * (c + 1) : 0.0;    // columns alternate
+        }
+        if (ix <= 0) {
+          add_stress_diffusion<2>(lap, xr, grad, 0.25, dwr, dsig, dx);
+          add_correction_matrix<2>(a, 0.25 * dwr, dx);
+        }
+        add_stress_diffusion<2>(lap_oe, xr_oe, grad_oe, 0.25, dwr, dsig_oe, dx);
+        add_correction_matrix<2>(a_oe, 0.25 * dwr, dx);
+      }
+    double am[2][2], inv[2][2], am_oe[2][2], inv_oe[2][2];
+    unpack_symmetric<2>(a, am);
+    unpack_symmetric<2>(a_oe, am_oe);
+    check(invert_correction<2>(am, inv, 1e-6) == CORRECTION_OK, "stress diffusion: A of a half support");
+    check(invert_correction<2>(am_oe, inv_oe, 1e-6) == CORRECTION_OK, "stress diffusion: A of a full support");
+    for (int c = 0; c < 3; ++c) {
+      double r = lap[c], r_oe = lap_oe[c];
+      for (int q = 0; q < 2; ++q) {
+        double gq = 0.0, gq_oe = 0.0;
+        for (int k = 0; k < 2; ++k) {
+          gq += grad[c * 2 + k] * inv[k][q];
+          gq_oe += grad_oe[c * 2 + k] * inv_oe[k][q];
+        }
+        r -= gq * xr[q];
+        r_oe -= gq_oe * xr_oe[q];
+      }
+      check(std::fabs(r) < 1e-13 * std::fabs(lap[c]), "stress diffusion residual of a linear field, one-sided");
+      check(r_oe < 0.0 && close(r_oe, lap_oe[c], 1e-13), "stress diffusion: the whole jump of odd-even columns");
+    }
+    // strain rate of a stress rate: back through sigma_dot = lambda tr(e) I + 2 G e (2D plane)
+    const double sdot[3] = {3.0, -1.0, 0.5}, M = 10.0, G = 2.5, lambda = M - 2.0 * G;
+    double e[3][3];
+    strain_rate_of_stress_rate<2>(sdot, M, G, e);
+    const double tre = e[0][0] + e[1][1];
+    check(close(lambda * tre + 2.0 * G * e[0][0], 3.0, 1e-14) && close(lambda * tre + 2.0 * G * e[1][1], -1.0, 1e-14) &&
+              close(2.0 * G * e[0][1], 0.5, 1e-14) && e[0][1] == e[1][0] && e[2][2] == 0.0,
+          "strain_rate_of_stress_rate inverts Hooke's law in the plane");
+    double e0[3][3];
+    const double sd3[6] = {3.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    strain_rate_of_stress_rate<3>(sd3, 4.0, 0.0, e0);
+    check(close(e0[0][0], 1.0 / 12.0, 1e-15) && e0[0][0] == e0[2][2] && e0[0][1] == 0.0,
+          "strain_rate_of_stress_rate without strength: the isotropic strain of the pressure rate");
+  }
   // limited approach velocity of the viscosity: 0 for a linear field (both gradients
   // agree with the jump), the whole jump for a pairing mode (L = 0) or when the two
   // gradients disagree in sign, 0 for a receding pair, never beyond the jump
