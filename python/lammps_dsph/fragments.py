@@ -35,6 +35,7 @@ from typing import TypedDict
 
 import numpy as np
 
+from .dumps import read_frame
 from .materials import Elastic
 from .result_line import ResultLine
 from .session import repo_root, run_lmp
@@ -104,13 +105,10 @@ class Fragments:
 
 
 def fragments_of(dump: str, dx: float) -> Fragments:
-    """Read the final dump (id, x0, x, vx, damage, sxx) and cut the rod at failed atoms."""
-    with open(dump) as fh:
-        lines = fh.read().splitlines()
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS")) + 1
-    data = np.array([[float(v) for v in ln.split()] for ln in lines[start:] if ln.strip()])
-    order = np.argsort(data[:, 1])
-    damage = data[order, 4]
+    """Read the final dump (id, x0 = f_x0, x, vx, damage = c_solid[1], sxx) and cut the
+    rod at failed atoms."""
+    frame = read_frame(dump)
+    damage = frame["c_solid[1]"][np.argsort(frame["f_x0"])]
     runs: list[int] = []
     current = 0
     for d in damage:

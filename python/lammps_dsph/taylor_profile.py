@@ -54,6 +54,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .dumps import read_frame
 from .session import repo_root
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
@@ -100,23 +101,11 @@ def load_measured(material: str, path: str | None = None) -> Profile:
 
 def read_positions(path: str) -> np.ndarray:
     """x, y, z of the last frame of a LAMMPS text dump (dump/write_dump custom)."""
-    with open(path) as fh:
-        lines = fh.read().splitlines()
-    heads = [i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS")]
-    if not heads:
-        raise ValueError(f"{path}: no 'ITEM: ATOMS' section")
-    start = heads[-1]
-    names = lines[start].split()[2:]
-    try:
-        cols = [names.index(c) for c in ("x", "y", "z")]
-    except ValueError as exc:
-        raise ValueError(f"{path}: the dump needs columns x y z, has {names}") from exc
-    natoms = int(lines[start - 6]) if lines[start - 7].startswith("ITEM: NUMBER OF ATOMS") else None
-    body = [ln for ln in lines[start + 1:] if ln.strip() and not ln.startswith("ITEM:")]
-    if natoms is not None:
-        body = body[:natoms]
-    data = np.array([[float(v) for v in ln.split()] for ln in body])
-    return data[:, cols]
+    frame = read_frame(path)
+    missing = [c for c in ("x", "y", "z") if c not in frame]
+    if missing:
+        raise ValueError(f"{path}: the dump needs columns x y z, has {list(frame)}")
+    return np.column_stack([frame[c] for c in ("x", "y", "z")])
 
 
 def simulated_profile(positions: np.ndarray, dx: float, method: str = "max", dz: float | None = None,
