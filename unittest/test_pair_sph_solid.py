@@ -141,6 +141,13 @@ def test_stress_diffusion_removes_the_interface_odd_even_columns():
     assert mean[1] < 0.2 * mean[0], mean
 
 
+def _result_numbers(proc) -> list[float]:
+    """The numbers of the last 'RESULT ...' line a deck printed (the deck must succeed)."""
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
+    return [float(v) for v in line.split()[1:]]
+
+
 # a block at rest whose density is a field of x: the stress diffusion's drho/dt alone
 DIFFUSION_BLOCK = """
 units lj
@@ -176,11 +183,8 @@ print "RESULT $(c_all:%.17g) $(c_in:%.17g) $(c_mean:%.17g)"
 
 
 def _diffusion_block(run_deck, rho, disorder):
-    proc = run_deck(DIFFUSION_BLOCK.format(rho=rho, disorder=disorder),
-                    name=f"in.sdiff-{abs(hash((rho, disorder)))}")
-    assert proc.returncode == 0, proc.stdout[-3000:]
-    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
-    return [float(v) for v in line.split()[1:]]
+    return _result_numbers(run_deck(DIFFUSION_BLOCK.format(rho=rho, disorder=disorder),
+                                    name=f"in.sdiff-{abs(hash((rho, disorder)))}"))
 
 
 def test_stress_diffusion_spares_linear_fields_and_damps_odd_even_columns(run_deck):
@@ -261,10 +265,7 @@ variable e0 equal $(c_cons[6])
 run 300
 print "RESULT $(v_px:%.17g) ${p0} $(c_cons[6]:%.17g) ${e0}"
 """
-    proc = run_deck(deck, variables={"n": "50", "scheme": scheme})
-    assert proc.returncode == 0, proc.stdout[-3000:]
-    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
-    px, p0, et, e0 = (float(v) for v in line.split()[1:])
+    px, p0, et, e0 = _result_numbers(run_deck(deck, variables={"n": "50", "scheme": scheme}))
     assert px == pytest.approx(p0, rel=1e-12)
     if scheme == "sph":
         assert abs(et - e0) / e0 < 1e-4     # the SPH form conserves energy to time-step error
@@ -599,10 +600,8 @@ BLOCK2 = BLOCK.replace("create_box 1 box", "create_box 2 box").replace(
 
 
 def _block(run_deck, energy, corr, deck=BLOCK):
-    proc = run_deck(deck.format(energy=energy, corr=corr), name=f"in.block-{energy}-{corr}-{len(deck)}")
-    assert proc.returncode == 0, proc.stdout[-3000:]
-    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
-    return [float(v) for v in line.split()[1:]]
+    return _result_numbers(run_deck(deck.format(energy=energy, corr=corr),
+                                    name=f"in.block-{energy}-{corr}-{len(deck)}"))
 
 
 def test_momentum_correction_does_the_work_of_the_corrected_strain_rate(run_deck):
@@ -691,9 +690,7 @@ def test_riemann_deviatoric_rate_pairs_with_the_forces_next_to_the_other_body(ru
     amplitude); with the unbounded same-side inverse in the deviatoric rate (the code
     before) -1.35e-2, the rate of the edge and corner atoms next to the gap being up to
     1/s times the one the corrected force pairs with."""
-    proc = run_deck(TWO_BLOCKS, name="in.two-blocks")
-    assert proc.returncode == 0, proc.stdout[-3000:]
-    u, e_el, drift = [float(v) for v in [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1].split()[1:]]
+    u, e_el, drift = _result_numbers(run_deck(TWO_BLOCKS, name="in.two-blocks"))
     assert u > 1e-4                       # the blocks vibrate: K turned into strain energy
     assert abs(u / e_el - 1.0) < 5e-3, (u, e_el)
     assert abs(drift) < 1e-4, drift       # K + U
@@ -737,11 +734,8 @@ print "RESULT $(c_hin:%.17g) $(c_pw[1]:%.17g) $(c_pw[2]:%.17g)"
 
 
 def _hg_block(run_deck, keywords, noise):
-    proc = run_deck(HG_BLOCK.format(keywords=keywords, noise=noise),
-                    name=f"in.hg-{abs(hash((keywords, noise)))}")
-    assert proc.returncode == 0, proc.stdout[-3000:]
-    line = [x for x in proc.stdout.splitlines() if x.startswith("RESULT")][-1]
-    return [float(v) for v in line.split()[1:]]
+    return _result_numbers(run_deck(HG_BLOCK.format(keywords=keywords, noise=noise),
+                                    name=f"in.hg-{abs(hash((keywords, noise)))}"))
 
 
 def test_limited_viscosity_spares_linear_fields_and_conserves_energy(run_deck):

@@ -541,8 +541,8 @@ template <int D>
 void PairSPHSolid::stress_diffusion_strain(int i, const double *s, double e[3][3]) const
 {
   using S = Slots<D>;
-  double g[D][D], a[D][D], inv[D][D];
-  get_ga<D>(s, S::G, S::A, g, a);
+  double a[D][D], inv[D][D];
+  terms::unpack_symmetric<D>(s + S::A, a);    // the same side's A
   if (invert_correction<D>(a, inv, opt_.rcond) != CORRECTION_OK) return;
   const int itype = atom->type[i];
   const Material &mat = materials_[itype];
