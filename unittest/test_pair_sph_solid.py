@@ -200,6 +200,23 @@ def test_stress_diffusion_spares_linear_fields_and_damps_odd_even_columns(run_de
     assert linear_max < 1e-12 * oe_mean, (linear_max, oe_mean)
 
 
+def test_time_step_follows_the_stress_diffusion(run_deck):
+    """The diffusion is explicit: at the bars' fixed step (CFL 0.3) stress_diffusion 3
+    stops with rho < 0 within a few steps; fix sph/solid/dt at the same CFL includes its
+    decay rate (doc/fix_sph_solid_dt.rst) and the run completes, its energy kept (the
+    energy/growth guard rail at 1e-6)."""
+    values = {"n": "60", "target": "aluminium", "cfl": "0.3", "pairx": "stress_diffusion 3"}
+    fixed = run_deck("include {}\nrun 1000\n".format(BARS), variables=values)
+    assert fixed.returncode != 0 and "has rho =" in fixed.stdout, fixed.stdout[-2000:]
+    deck = "include {}\n".format(BARS) + """
+fix dt all sph/solid/dt cfl 0.3 energy/growth 1e-6
+thermo_style custom step dt
+run 1000
+"""
+    adaptive = run_deck(deck, variables=values)
+    assert adaptive.returncode == 0, adaptive.stdout[-3000:]
+
+
 def test_bars_deck_rejects_an_unknown_material(run_deck):
     proc = run_deck("include {}\nrun 0\n".format(BARS), variables={"n": "10", "striker": "copper"})
     assert proc.returncode != 0

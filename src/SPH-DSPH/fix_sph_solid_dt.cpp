@@ -3,7 +3,9 @@
 
    fix sph/solid/dt: adaptive time step for pair sph/solid
      dt = min( C_cfl min_i h_i / (c_i + |v_i|),  C_a min_i sqrt(h_i / |a_i|),  dtmax )
-   with c_i the longitudinal sound speed (c^2 = dp/drho + 4G/(3 rho)); the run
+   with c_i the longitudinal sound speed (c^2 = dp/drho + 4G/(3 rho)) times the pair
+   style's signal_scale() (lambda_max(B) of the corrected forces, the damped-leapfrog
+   factor of the stress diffusion: doc/fix_sph_solid_dt.rst); the run
    stops with an error if dt falls below dtmin.  Simulated time stays correct
    (update->atime) and is kept in restart files by LAMMPS.
 

@@ -85,7 +85,7 @@ PairSPHSolid::~PairSPHSolid()
   memory->destroy(a.tensor);
   memory->destroy(a.rstress);
   memory->destroy(a.bmat);
-  memory->destroy(a.bscale);
+  memory->destroy(a.signal);
   memory->destroy(sums_);
   memory->destroy(vfull_);
 }
@@ -531,16 +531,20 @@ void PairSPHSolid::grow_peratom()
   AtomScratch &a = atoms_;
   // the pair sums of this run's passes: the widest row (density pass: 3 columns)
   const int cols = std::max(grad_width_, 3);
-  if (atom->nmax <= a.nmax && (!plan_.correction || a.bmat) && cols <= a.sums_cols) return;
+  const bool signal = plan_.correction || plan_.stress_diffusion;
+  if (atom->nmax <= a.nmax && (!plan_.correction || a.bmat) && (!signal || a.signal) &&
+      cols <= a.sums_cols)
+    return;
   a.sums_cols = std::max(a.sums_cols, cols);
   a.nmax = std::max(a.nmax, atom->nmax);
   const int n = a.nmax;
   memory->destroy(a.bmat);
-  memory->destroy(a.bscale);
-  if (plan_.correction) {
-    memory->create(a.bmat, n, 6, "sph/solid:bmat");
-    memory->create(a.bscale, n, "sph/solid:bscale");
-    for (int i = 0; i < n; ++i) a.bscale[i] = opt_.bmax;    // until the first force evaluation
+  memory->destroy(a.signal);
+  if (plan_.correction) memory->create(a.bmat, n, 6, "sph/solid:bmat");
+  if (signal) {
+    memory->create(a.signal, n, "sph/solid:signal");
+    // until the first force evaluation
+    for (int i = 0; i < n; ++i) a.signal[i] = plan_.correction ? opt_.bmax : 1.0;
   }
   memory->grow(sums_, n * a.sums_cols, "sph/solid:sums");
   memory->grow(a.mass, n, "sph/solid:mass");

@@ -121,7 +121,12 @@ class PairSPHSolid : public Pair {
   bool velocity_gradient() const { return !plan_.fused_fluid; }
   // with the corrected stress force: per owned atom, the factor on the sound speed
   // of the stable time step (the largest eigenvalue of B); nullptr otherwise
-  const double *signal_scale() const { return plan_.correction ? atoms_.bscale : nullptr; }
+  // the factor of c_i in the time-step criterion (fix sph/solid/dt): lambda_max(B_i) of the
+  // corrected forces times the stress diffusion's (nullptr: 1)
+  const double *signal_scale() const
+  {
+    return (plan_.correction || plan_.stress_diffusion) ? atoms_.signal : nullptr;
+  }
   // the largest sigma_vm / Y over the owned atoms of yielding materials in the
   // stresses of the last force evaluation (0 if none yields)
   double yield_ratio_local() const { return yield_ratio_; }
@@ -154,7 +159,7 @@ class PairSPHSolid : public Pair {
     double **tensor = nullptr;            // sigma/rho^2 (standard) or sigma (volume form)
     double **rstress = nullptr;           // artificial stress R (weighted like tensor)
     double **bmat = nullptr;              // B = A^-1 of the estimate the forces use (6-vector)
-    double *bscale = nullptr;             // its largest eigenvalue
+    double *signal = nullptr;             // lambda_max(B) x the diffusion factor (signal_scale)
   } atoms_;
 
   // the pairs within the cutoff, found by the gradient pass and reused by the
@@ -178,8 +183,10 @@ class PairSPHSolid : public Pair {
     static constexpr int G = 0, A = D * D, RHODOT = A + NA, NFAR = RHODOT + 1;
     static constexpr int GFAR = NFAR + 1, AFAR = GFAR + D * D, GCON = AFAR + NA,
                          ACON = GCON + D * D, ALL = ACON + NA;
-    // stress diffusion: sum V F dsigma (NA), sum V F x_ji (D), sum V dsigma grad W (NA D)
-    static constexpr int SLAP = ALL, SXR = SLAP + NA, SGRAD = SXR + D, EXT = SGRAD + NA * D;
+    // stress diffusion: sum V F dsigma (NA), sum V F x_ji (D), sum V F (the bound of its
+    // rate, for the time step), sum V dsigma grad W (NA D)
+    static constexpr int SLAP = ALL, SXR = SLAP + NA, SF = SXR + D, SGRAD = SF + 1,
+                         EXT = SGRAD + NA * D;
     static constexpr int width(bool far, bool diffusion = false)
     {
       return diffusion ? EXT : (far ? ALL : GFAR);
@@ -254,7 +261,8 @@ class PairSPHSolid : public Pair {
   template <int D, bool HALF> void gradient_sums(int iifrom, int iito);
   template <int D> double gradient_finish(int iifrom, int iito);
   template <int D> double trace_divergence(const double *sums, Estimate est, bool far) const;
-  template <int D> void stress_diffusion_strain(int i, const double *sums, double e[3][3]) const;
+  template <int D>
+  double stress_diffusion_strain(int i, const double *sums, double lb, double e[3][3]) const;
   template <int D, bool HALF> void momentum_pass(int iifrom, int iito);
   template <int D, bool HALF> void fluid_pass(int iifrom, int iito);
 

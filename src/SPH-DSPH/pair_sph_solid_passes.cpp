@@ -381,13 +381,13 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
             const int v = terms::plane_component<D>(c);
             dsig[c] = aj.t[v] * scj - ai.t[v] * sci;
           }
-          terms::add_stress_diffusion<D>(si + S::SLAP, si + S::SXR, si + S::SGRAD, aj.V, dwr, dsig,
-                                         dx);
+          terms::add_stress_diffusion<D>(si + S::SLAP, si + S::SXR, si + S::SF, si + S::SGRAD,
+                                         aj.V, dwr, dsig, dx);
           if (jsum) {
             for (int c = 0; c < S::NA; ++c) dsig[c] = -dsig[c];
             for (int k = 0; k < D; ++k) mdx[k] = -dx[k];
-            terms::add_stress_diffusion<D>(sj + S::SLAP, sj + S::SXR, sj + S::SGRAD, voli, dwr,
-                                           dsig, mdx);
+            terms::add_stress_diffusion<D>(sj + S::SLAP, sj + S::SXR, sj + S::SF, sj + S::SGRAD,
+                                           voli, dwr, dsig, mdx);
           }
         }
       } else {
@@ -534,16 +534,23 @@ enum { L_SPH = 0, L_CSPM = 1, L_DSPH = 2, L_DSPH_SAME = 3, L_COUNT = 4 };
      dsigma_i/dt = kappa c_i h_i R_i,   R_i = lap_i - (grad sigma_i) . xr_i
    (sph_pair_terms.h, add_stress_diffusion) with grad sigma_i = (sum V dsigma grad W) A^-1
    over the same side, returned as the strain rate of the material's elastic moduli,
-   so that it enters the density and the deviatoric stress as a strain would
+   so that it enters the density and the deviatoric stress as a strain would.
+   Returns the factor of c_i in the time-step criterion, damped_step_factor(xi) with
+   xi = gamma / (2 omega): omega_i = c_i lb / h_i the criterion's frequency (lb =
+   lambda_max(B_i), 1 without the correction) and gamma = 3 kappa c h Gamma_i
+   (diffusion_rate_bound).  The 3: the force evaluation sees the pressure of the
+   predicted density rho(t) + dt drho/dt(t - dt), and a decay rate g on it,
+   p(t+dt) = p(t) - g dt [p(t) + dt dp/dt(t - dt)], is stable for g dt < 2/3 (the root
+   -1 of z^2 + (2 g dt - 1) z - g dt = 0), three times below forward Euler's 2
 ------------------------------------------------------------------------- */
 
 template <int D>
-void PairSPHSolid::stress_diffusion_strain(int i, const double *s, double e[3][3]) const
+double PairSPHSolid::stress_diffusion_strain(int i, const double *s, double lb, double e[3][3]) const
 {
   using S = Slots<D>;
   double a[D][D], inv[D][D];
   terms::unpack_symmetric<D>(s + S::A, a);    // the same side's A
-  if (invert_correction<D>(a, inv, opt_.rcond) != CORRECTION_OK) return;
+  if (invert_correction<D>(a, inv, opt_.rcond) != CORRECTION_OK) return 1.0;
   const int itype = atom->type[i];
   const Material &mat = materials_[itype];
   const double h = hpair_[(size_t) itype * (atom->ntypes + 1) + itype];
@@ -560,6 +567,12 @@ void PairSPHSolid::stress_diffusion_strain(int i, const double *s, double e[3][3
   }
   const double M = atom->rho[i] * atoms_.c[i] * atoms_.c[i];
   terms::strain_rate_of_stress_rate<D>(sdot, M, mat.strength.G, e);
+
+  double xu = 0.0;    // xr . A^-1 xr
+  for (int k = 0; k < D; ++k)
+    for (int q = 0; q < D; ++q) xu += s[S::SXR + k] * inv[k][q] * s[S::SXR + q];
+  const double gamma = terms::diffusion_rate_bound(s[S::SF], xu);
+  return terms::damped_step_factor(3.0 * opt_.stress_diffusion * h * h * gamma / (2.0 * lb));
 }
 
 /* ----------------------------------------------------------------------
@@ -648,13 +661,14 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
       if (need_same && (!far || failed)) std::memcpy(L[L_DSPH_SAME], L[L_DSPH], sizeof(L[L_DSPH]));
     }
     if (flag) fallbacks += 1.0;
+    double signal = 1.0;    // the factor of c in the time-step criterion
     if (bmat) {
       const int bc = pl.correction_of;
       double *b = bmat[i];
       for (int k = 0; k < 6; ++k) b[k] = 0.0;
       for (int p = 0; p < D; ++p)
         for (int q = p; q < D; ++q) b[voigt(p, q)] = 0.5 * (B[bc][p][q] + B[bc][q][p]);
-      atoms_.bscale[i] = lb[bc];
+      signal = lb[bc];
     }
 
     // the strain rate of the stress diffusion: what the strain and density updates add,
@@ -662,9 +676,10 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
     double ediff[3][3] = {};
     double trdiff = 0.0;
     if (diffusion) {
-      stress_diffusion_strain<D>(i, s, ediff);
+      signal *= stress_diffusion_strain<D>(i, s, signal, ediff);
       for (int k = 0; k < D; ++k) trdiff += ediff[k][k];
     }
+    if (atoms_.signal) atoms_.signal[i] = signal;
 
     // strain-scheme velocity gradient for the stress update (3x3, zero in z for 2D)
     double *Ls = state[i] + column(VELGRAD);

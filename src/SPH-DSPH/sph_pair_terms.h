@@ -253,14 +253,15 @@ template <int D> constexpr int in_plane(int a, int b)
 // for the NA in-plane components c of sigma:
 //   lap += V_j F_ij (sigma_j - sigma_i)      xr += V_j F_ij x_ji
 //   grad += V_j (sigma_j - sigma_i) grad_i W  (corrected with A^-1 in the finish)
+//   sf += V_j F_ij                           (for the rate's bound, diffusion_rate_bound)
 // so that R_i = lap - (grad sigma_i) . xr = sum_j V_j F_ij [sigma_j - sigma_i -
 // grad sigma_i . x_ji] is 0 for every linear stress field, whatever the support (a
 // free surface, an interface's one side), ~ lap sigma for a smooth one, and the whole
 // jump of an odd-even pattern, which no pair force can see (such a pattern is
 // mirror-symmetric about every atom of a uniform lattice).
 template <int D>
-inline void add_stress_diffusion(double *lap, double *xr, double *grad, double v, double dwr,
-                                 const double *dsig, const double *dx)
+inline void add_stress_diffusion(double *lap, double *xr, double *sf, double *grad, double v,
+                                 double dwr, const double *dsig, const double *dx)
 {
   constexpr int NA = D * (D + 1) / 2;
   const double f = -2.0 * v * dwr;
@@ -270,6 +271,28 @@ inline void add_stress_diffusion(double *lap, double *xr, double *grad, double v
     for (int k = 0; k < D; ++k) grad[c * D + k] += g * dx[k];
   }
   for (int k = 0; k < D; ++k) xr[k] -= f * dx[k];
+  *sf += f;
+}
+
+// R_i is linear in the stress: R_i = sum_j c_ij (sigma_j - sigma_i) with
+// c_ij = V_j [F_ij - grad_i W_ij . u_i] = V_j |dW/dr|/r (2 + dx . u_i), u_i = A_i^-1 xr_i.
+// Its Gershgorin bound Gamma_i = 2 sum_j |c_ij| bounds the decay rate kappa c h Gamma of
+// the fastest stress pattern it damps, and by Cauchy-Schwarz with the weights
+// w_j = V_j |dW/dr|/r (sum w = sf/2, sum w dx = -xr/2, sum w dx dx = A):
+//   (sum_j |c_ij|)^2 <= (sum w)(sum w (2 + dx . u)^2) = (sf/2)(2 sf - xr . u)
+// (2 sf inside a uniform body, where xr = 0; smaller on a one-sided support)
+inline double diffusion_rate_bound(double sf, double xr_dot_u)
+{
+  return 2.0 * std::sqrt(std::fmax(0.0, 0.5 * sf * (2.0 * sf - xr_dot_u)));
+}
+
+// The time-step factor of a damping gamma on a mode of frequency omega in the
+// leapfrog: stable for dt < 2 / (omega (sqrt(1 + xi^2) + xi)), xi = gamma / (2 omega)
+// (the central-difference limit with explicit damping; 2 / gamma as omega -> 0), so
+// the criterion's signal speed c is multiplied by sqrt(1 + xi^2) + xi >= 1
+inline double damped_step_factor(double xi)
+{
+  return std::sqrt(1.0 + xi * xi) + xi;
 }
 
 // The strain rate (D x D block of e) whose isotropic elastic stress rate in the D-plane

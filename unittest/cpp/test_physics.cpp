@@ -661,8 +661,12 @@ static void test_pair_terms()
   {
     const double h = 0.6;
     const double g[3] = {0.7, -0.3, 0.2};    // sigma_c(x) = s0_c + g_c x + 0.5 g_c y
-    double lap[3] = {}, xr[2] = {}, grad[6] = {}, a[3] = {};
-    double lap_oe[3] = {}, xr_oe[2] = {}, grad_oe[6] = {}, a_oe[3] = {};
+    double lap[3] = {}, xr[2] = {}, grad[6] = {}, a[3] = {}, sf = 0.0;
+    double lap_oe[3] = {}, xr_oe[2] = {}, grad_oe[6] = {}, a_oe[3] = {}, sf_oe = 0.0;
+    struct Neighbour {
+      double v, dwr, dx[2];
+    };
+    std::vector<Neighbour> half;    // the one-sided support, for the rate bound
     // atom i at the origin: the linear field over one side only (ix <= 0), the odd-even
     // columns over the whole support (their gradient estimate is 0 by symmetry)
     for (int ix = -2; ix <= 2; ++ix)
@@ -679,10 +683,11 @@ static void test_pair_terms()
           dsig_oe[c] = (ix % 2 != 0) ? -2.0 * (c + 1) : 0.0;    // columns alternate
         }
         if (ix <= 0) {
-          add_stress_diffusion<2>(lap, xr, grad, 0.25, dwr, dsig, dx);
+          add_stress_diffusion<2>(lap, xr, &sf, grad, 0.25, dwr, dsig, dx);
           add_correction_matrix<2>(a, 0.25 * dwr, dx);
+          half.push_back({0.25, dwr, {dx[0], dx[1]}});
         }
-        add_stress_diffusion<2>(lap_oe, xr_oe, grad_oe, 0.25, dwr, dsig_oe, dx);
+        add_stress_diffusion<2>(lap_oe, xr_oe, &sf_oe, grad_oe, 0.25, dwr, dsig_oe, dx);
         add_correction_matrix<2>(a_oe, 0.25 * dwr, dx);
       }
     double am[2][2], inv[2][2], am_oe[2][2], inv_oe[2][2];
@@ -703,6 +708,36 @@ static void test_pair_terms()
       }
       check(std::fabs(r) < 1e-13 * std::fabs(lap[c]), "stress diffusion residual of a linear field, one-sided");
       check(r_oe < 0.0 && close(r_oe, lap_oe[c], 1e-13), "stress diffusion: the whole jump of odd-even columns");
+      // the odd-even pattern (sigma_i = c + 1, its odd columns -(c + 1)) decays at the rate
+      // -R / sigma_i, within the Gershgorin bound of the full support (u = 0 by symmetry)
+      const double decay = -r_oe / (c + 1.0);
+      const double gamma_oe = diffusion_rate_bound(sf_oe, 0.0);
+      check(decay > 0.25 * gamma_oe && decay <= gamma_oe, "stress diffusion: odd-even decay within its bound");
+    }
+    // the bound on the one-sided support: 2 sum_j |c_ij|, c_ij = V_j [F_ij - grad_i W_ij . u]
+    // with u = A^-1 xr, computed pair by pair, is below diffusion_rate_bound and close to it
+    {
+      double u[2] = {};
+      for (int k = 0; k < 2; ++k)
+        for (int q = 0; q < 2; ++q) u[k] += inv[k][q] * xr[q];
+      double exact = 0.0;
+      for (const Neighbour &nb : half) {
+        const double f = -2.0 * nb.v * nb.dwr;
+        const double gu = nb.v * nb.dwr * (nb.dx[0] * u[0] + nb.dx[1] * u[1]);
+        exact += 2.0 * std::fabs(f - gu);
+      }
+      const double unorm = std::sqrt(u[0] * u[0] + u[1] * u[1]);
+      const double gamma = diffusion_rate_bound(sf, xr[0] * u[0] + xr[1] * u[1]);
+      check(unorm > 0.1 / h && exact <= gamma * (1.0 + 1e-14) && gamma < 1.5 * exact,
+            "stress diffusion: the Gershgorin bound of a one-sided support");
+    }
+    // the leapfrog's step with explicit damping: factor 1 without it, and 2 / gamma
+    // (the explicit diffusion limit) as the frequency goes to 0
+    check(damped_step_factor(0.0) == 1.0, "damped_step_factor(0) = 1");
+    {
+      const double omega = 1e-6, gamma = 3.0;
+      check(close(omega * damped_step_factor(gamma / (2.0 * omega)), gamma, 1e-9),
+            "damped_step_factor: the step 2 / gamma of a pure diffusion");
     }
     // strain rate of a stress rate: back through sigma_dot = lambda tr(e) I + 2 G e (2D plane)
     const double sdot[3] = {3.0, -1.0, 0.5}, M = 10.0, G = 2.5, lambda = M - 2.0 * G;
