@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from lammps_dsph.leapfrog_limit import lattice_limit, operator_max_frequency
-from lammps_dsph.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, measure_case
+from lammps_dsph.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, criterion_step, measure_case, stable_at
 
 
 def test_lattice_symbol_is_the_largest_frequency_of_the_assembled_operator():
@@ -50,3 +50,16 @@ def test_time_step_limit_is_the_energy_argument(case):
     else:
         assert "unstable" in limit.above_error, limit
     assert limit.criterion_cfl_limit > 1.0, limit
+
+
+@pytest.mark.parametrize("kappa", [0.05, 10.0])
+def test_time_step_criterion_covers_the_stress_diffusion(kappa):
+    """With stress_diffusion the criterion's step (cfl 1) shrinks by the damped-leapfrog
+    factor of the diffusion's rate bound, and the code stays stable at twice it (the
+    margin without the diffusion is 2.1-2.3x, examples/time-step-limit) while six times
+    it blows up: the factor is neither missing nor grossly conservative."""
+    case = CASES[3]    # the disordered free block: surfaces, corners, the bounded B
+    dt = criterion_step(case, kappa)
+    assert dt < criterion_step(case, 0.0)
+    assert stable_at(case, kappa, 2.0 * dt)
+    assert not stable_at(case, kappa, 6.0 * dt)

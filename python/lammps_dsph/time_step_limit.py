@@ -2,7 +2,10 @@
 particle sets, the largest frequency omega_max of the linearised scheme
 (lammps_dsph.leapfrog_limit, numpy) against the code run at a fixed time step just
 below and just above 2/omega_max; and how the sound-speed criterion of fix
-sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.
+sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.  With the pair
+style's stress_diffusion the criterion also carries the damped-leapfrog factor of the
+diffusion (doc/fix_sph_solid_dt.rst); there the largest stable multiple of the
+criterion's step is found by bisection (diffusion_margin).
 
     python -m lammps_dsph time-step-limit [--out examples/time-step-limit]
 """
@@ -105,6 +108,60 @@ def measure_case(case: Case, bmax: float | None) -> Limit:
                  runs[1].error)
 
 
+# the stress diffusion: coefficients, sets, and the bisection of the stable multiple
+KAPPAS = (0.0, 0.05, 0.3, 10.0)
+DIFFUSION_CASES = (CASES[1], CASES[3], CASES[5])
+MARGIN_LO, MARGIN_HI, MARGIN_ITER = 1.0, 8.0, 6
+
+
+@dataclass
+class Margin:
+    case: str
+    kappa: float
+    criterion_dt: float            # fix sph/solid/dt's step at cfl 1
+    stable: float                  # the largest multiple of it found stable (600 steps)
+    unstable: float                # the smallest found unstable
+
+
+def stable_at(case: Case, kappa: float, dt: float) -> bool:
+    """600 steps at the fixed step dt complete with K + E_el bounded (< 10x the start)."""
+    run = run_deck(deck_path(), {**case.variables(), "kappa": kappa, "steps": STEPS, "dt": dt}, require=())
+    return run.completed and _printed(run, "END") < 10.0 * _printed(run, "START")
+
+
+def criterion_step(case: Case, kappa: float) -> float:
+    """fix sph/solid/dt's step at cfl 1 on the set-up state."""
+    run = run_deck(deck_path(), {**case.variables(), "kappa": kappa, "steps": 0, "criterion": "yes"},
+                   require=())
+    if not run.completed:
+        raise RuntimeError(f"{case.name}, kappa {kappa}: {run.error}")
+    return _printed(run, "CRITERION")
+
+
+def diffusion_margin(case: Case, kappa: float) -> Margin:
+    """Bisection, between MARGIN_LO and MARGIN_HI times the criterion's step, of where
+    the code becomes unstable."""
+    dt = criterion_step(case, kappa)
+    lo, hi = MARGIN_LO, MARGIN_HI
+    if not stable_at(case, kappa, lo * dt):
+        return Margin(case.name, kappa, dt, 0.0, lo)
+    if stable_at(case, kappa, hi * dt):
+        return Margin(case.name, kappa, dt, hi, float("inf"))
+    for _ in range(MARGIN_ITER):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if stable_at(case, kappa, mid * dt) else (lo, mid)
+    return Margin(case.name, kappa, dt, lo, hi)
+
+
+def diffusion_markdown(margins: Sequence[dict[str, object]]) -> str:
+    lines = ["| set | stress_diffusion κ | criterion step (cfl 1) | stable at | unstable at |",
+             "|---|---|---|---|---|"]
+    for m in margins:
+        lines.append(f"| {m['case']} | {m['kappa']:g} | {m['criterion_dt']:.4g} | {m['stable']:.2f}× | "
+                     f"{m['unstable']:.2f}× |")
+    return "\n".join(lines)
+
+
 def lattice_table() -> list[dict[str, float]]:
     rows = []
     for dim in (1, 2, 3):
@@ -131,12 +188,14 @@ def markdown(results: dict[str, object]) -> str:
 
 def measure(out: str) -> dict[str, object]:
     limits = [asdict(measure_case(case, bmax)) for case in CASES for bmax in (2.0, None)]
+    margins = [asdict(diffusion_margin(case, kappa)) for case in DIFFUSION_CASES for kappa in KAPPAS]
     results: dict[str, object] = {"below": BELOW, "above": ABOVE, "steps": STEPS, "h_over_dx": H,
-                                  "lattice": lattice_table(), "limits": limits}
+                                  "lattice": lattice_table(), "limits": limits, "diffusion": margins}
     with open(os.path.join(out, "results.json"), "w") as fh:
         json.dump(results, fh, indent=1)
     make_reference(deck_path(), "time-step-limit", {"bnd": "s", "jitter": "0.1", "dt": "1.0"})
     print(markdown(results))
+    print(diffusion_markdown(margins))
     return results
 
 
