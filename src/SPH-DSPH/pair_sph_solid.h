@@ -119,10 +119,8 @@ class PairSPHSolid : public Pair {
   double smoothing_length(int type) const { return materials_[type].h; }
   // false for a fluid on the fused pass: no velocity gradient (state L stays 0)
   bool velocity_gradient() const { return !plan_.fused_fluid; }
-  // with the corrected stress force: per owned atom, the factor on the sound speed
-  // of the stable time step (the largest eigenvalue of B); nullptr otherwise
-  // the factor of c_i in the time-step criterion (fix sph/solid/dt): lambda_max(B_i) of the
-  // corrected forces times the stress diffusion's (nullptr: 1)
+  // per owned atom, the factor of c_i in the time-step criterion (fix sph/solid/dt):
+  // lambda_max(B_i) of the corrected forces times the stress diffusion's (nullptr: 1)
   const double *signal_scale() const
   {
     return (plan_.correction || plan_.stress_diffusion) ? atoms_.signal : nullptr;
