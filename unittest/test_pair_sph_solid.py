@@ -148,24 +148,32 @@ def _result_numbers(proc) -> list[float]:
     return [float(v) for v in line.split()[1:]]
 
 
-# a block at rest whose density is a field of x: the stress diffusion's drho/dt alone
-DIFFUSION_BLOCK = """
+def _lj_block(ny: int, disorder: str, inner: str, pair: str) -> str:
+    """The start of a deck: a 2D lj block of 20 x ny lattice atoms (h = 1.3 dx, linear
+    elastic), displaced at random by ``disorder``, with the group ``inner`` (region
+    ``inner``: x0 x1 y0 y1) and the pair style line ``pair``."""
+    return f"""
 units lj
 dimension 2
 boundary s s p
 atom_style sph
 atom_modify map array
 lattice sq 1.0
-region box block -2 22 -2 14 -0.5 0.5
+region box block -2 22 -2 {ny + 2} -0.5 0.5
 create_box 1 box
-region rb block 0 20 0 12 INF INF
+region rb block 0 20 0 {ny} INF INF
 create_atoms 1 region rb
 displace_atoms all random {disorder} {disorder} 0 4711 units box
-region inner block 3.5 16.5 3.5 8.5 INF INF
+region inner block {inner} INF INF
 group inner region inner
-pair_style sph/solid stress_diffusion 0.5
+{pair}
 pair_coeff 1 1 rho0 1.0 h 1.3 eos linear 1.0 strength elastic 0.5
 mass 1 1.0
+"""
+
+
+# a block at rest whose density is a field of x: the stress diffusion's drho/dt alone
+DIFFUSION_BLOCK = """
 variable r atom {rho}
 set group all sph/rho v_r
 set group all sph/e 0.0
@@ -183,7 +191,8 @@ print "RESULT $(c_all:%.17g) $(c_in:%.17g) $(c_mean:%.17g)"
 
 
 def _diffusion_block(run_deck, rho, disorder):
-    return _result_numbers(run_deck(DIFFUSION_BLOCK.format(rho=rho, disorder=disorder),
+    deck = _lj_block(12, str(disorder), "3.5 16.5 3.5 8.5", "pair_style sph/solid stress_diffusion 0.5")
+    return _result_numbers(run_deck(deck + DIFFUSION_BLOCK.format(rho=rho),
                                     name=f"in.sdiff-{abs(hash((rho, disorder)))}"))
 
 
@@ -717,22 +726,6 @@ def test_riemann_deviatoric_rate_pairs_with_the_forces_next_to_the_other_body(ru
 # evaluation the stress is 0 (rho = rho0, S = 0), so each atom's de/dt is the heat of the
 # viscosity terms alone
 HG_BLOCK = """
-units lj
-dimension 2
-boundary s s p
-atom_style sph
-atom_modify map array
-lattice sq 1.0
-region box block -2 22 -2 22 -0.5 0.5
-create_box 1 box
-region rb block 0 20 0 20 INF INF
-create_atoms 1 region rb
-displace_atoms all random 0.1 0.1 0 4711 units box
-region inner block 5.5 14.5 5.5 14.5 INF INF
-group inner region inner
-pair_style sph/solid energy yes {keywords}
-pair_coeff 1 1 rho0 1.0 h 1.3 eos linear 1.0 strength elastic 0.5
-mass 1 1.0
 set group all sph/rho 1.0
 set group all sph/e 0.0
 variable vx atom -0.010*x+0.004*y+{noise}*random(-1,1,811)
@@ -751,7 +744,8 @@ print "RESULT $(c_hin:%.17g) $(c_pw[1]:%.17g) $(c_pw[2]:%.17g)"
 
 
 def _hg_block(run_deck, keywords, noise):
-    return _result_numbers(run_deck(HG_BLOCK.format(keywords=keywords, noise=noise),
+    deck = _lj_block(20, "0.1", "5.5 14.5 5.5 14.5", f"pair_style sph/solid energy yes {keywords}")
+    return _result_numbers(run_deck(deck + HG_BLOCK.format(noise=noise),
                                     name=f"in.hg-{abs(hash((keywords, noise)))}"))
 
 
