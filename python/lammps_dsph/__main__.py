@@ -135,6 +135,12 @@ def _spinning_disk(args: argparse.Namespace) -> int:
     return job(args)
 
 
+def _tension_lattice(args: argparse.Namespace) -> int:
+    from .tension_lattice import job
+
+    return job(args)
+
+
 def _time_step_limit(args: argparse.Namespace) -> int:
     from .time_step_limit import job
 
@@ -191,6 +197,9 @@ JOBS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[
                    "summation (examples/shock-tube)", _options("shock_tube"), _shock_tube),
     "spinning-disk": ("energy and angular momentum of a free spinning elastic disk, per scheme, with resolution and "
                       "time-step series (examples/spinning-disk)", _options("spinning_disk"), _spinning_disk),
+    "tension-lattice": ("the tensile instability on a periodic lattice in uniform tension: growth rate of "
+                        "small modes per scheme and option (examples/tension-lattice)", _options("tension_lattice"),
+                        _tension_lattice),
     "time-step-limit": ("the stability limit of the time step against the energy argument of the linearised "
                         "scheme (examples/time-step-limit)", _options("time_step_limit"), _time_step_limit),
     "bench": ("particle-steps per second against LAMMPS's own SPH styles (bench/results.json)",
