@@ -199,23 +199,51 @@ void FixSPHSolid::check_start_state()
   const double *rho = atom->rho, *e = atom->esph;
   const int *type = atom->type, *mask = atom->mask;
   const bool continuity = !pair_->density_summation();    // else the pair sums rho
+  tagint first = 0;    // the smallest ID of a bad atom on this rank (0: none)
+  std::string msg;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
+    if (first > 0 && atom->tag[i] >= first) continue;
     const double rho0 = pair_->material(type[i]).rho0;
-    if (continuity && !(rho[i] > rhomin_ * rho0 && std::isfinite(rho[i])))
-      error->one(FLERR,
-                 "{}: atom {} (type {}) starts the run with rho = {}, expected a finite density "
-                 "above rhomin {} times rho0 = {}; set it with 'set ... sph/rho' (create_atoms "
-                 "leaves it 0)",
-                 STYLE, atom->tag[i], type[i], rho[i], rhomin_, rho0);
-    if (!std::isfinite(x[i][0] + x[i][1] + x[i][2]) ||
-        !std::isfinite(v[i][0] + v[i][1] + v[i][2]) || !std::isfinite(e[i]))
-      error->one(FLERR,
-                 "{}: atom {} (type {}) starts the run with a non-finite state: x = ({}, {}, {}), "
-                 "v = ({}, {}, {}), e = {}; check the commands or the Python calls that set it",
-                 STYLE, atom->tag[i], type[i], x[i][0], x[i][1], x[i][2], v[i][0], v[i][1],
-                 v[i][2], e[i]);
+    if (continuity && !(rho[i] > rhomin_ * rho0 && std::isfinite(rho[i]))) {
+      first = atom->tag[i];
+      msg = fmt::format("{}: atom {} (type {}) starts the run with rho = {}, expected a finite "
+                        "density above rhomin {} times rho0 = {}; set it with 'set ... sph/rho' "
+                        "(create_atoms leaves it 0)",
+                        STYLE, atom->tag[i], type[i], rho[i], rhomin_, rho0);
+    } else if (!std::isfinite(x[i][0] + x[i][1] + x[i][2]) ||
+               !std::isfinite(v[i][0] + v[i][1] + v[i][2]) || !std::isfinite(e[i])) {
+      first = atom->tag[i];
+      msg = fmt::format("{}: atom {} (type {}) starts the run with a non-finite state: x = ({}, "
+                        "{}, {}), v = ({}, {}, {}), e = {}; check the commands or the Python "
+                        "calls that set it",
+                        STYLE, atom->tag[i], type[i], x[i][0], x[i][1], x[i][2], v[i][0],
+                        v[i][1], v[i][2], e[i]);
+    }
   }
+  error_all_from_owner(first, msg);
+}
+
+/* ----------------------------------------------------------------------
+   a message found on some ranks, reported by all ranks: the one of the atom
+   with the smallest ID (first > 0 on the ranks that found one). error->all
+   prints it once from rank 0; error->one on another rank can lose its output
+   when the abort ends the job first
+------------------------------------------------------------------------- */
+
+void FixSPHSolid::error_all_from_owner(tagint first, const std::string &msg)
+{
+  struct {
+    double tag;
+    int rank;
+  } mine = {first > 0 ? (double) first : HUGE_VAL, comm->me}, lowest;
+  MPI_Allreduce(&mine, &lowest, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (lowest.tag == HUGE_VAL) return;
+  int n = comm->me == lowest.rank ? (int) msg.size() : 0;
+  MPI_Bcast(&n, 1, MPI_INT, lowest.rank, world);
+  std::string text = comm->me == lowest.rank ? msg : std::string(n, ' ');
+  MPI_Bcast(&text[0], n, MPI_CHAR, lowest.rank, world);
+  error->all(FLERR, text);
 }
 
 void FixSPHSolid::reset_dt()

@@ -14,6 +14,8 @@ FixStyle(sph/solid,FixSPHSolid);
 #include "fix.h"
 #include "sph_material.h"
 
+#include <string>
+
 namespace LAMMPS_NS {
 
 class PairSPHSolid;
@@ -83,6 +85,7 @@ class FixSPHSolid : public Fix {
   void restore_rates();
   void check_fallbacks();
   void check_start_state();    // ERROR naming an atom whose state cannot start a run
+  void error_all_from_owner(tagint first, const std::string &msg);
 };
 
 }    // namespace LAMMPS_NS
