@@ -24,7 +24,7 @@ from .runs import run_deck
 from .session import repo_root
 
 HISTORY = ("step", "kinetic", "energy_error")
-HFAC = 1.3              # the deck's h/dx
+HFAC = 1.3              # h/dx, passed to the deck (the growth rate's unit uses it)
 # the two windows of the growth rate, in steps at CFL 0.3 (scaled by 0.3/cfl, so that
 # they cover the same time at any step): the kinetic energy's largest value in each,
 # so that an oscillating mode's phase does not count; the slowest mode (0.2, 0)
@@ -111,7 +111,7 @@ def run_mode(option: Option, mode: Mode, strain: float = 1e-3, cfl: float = CFL,
     """One run of the deck (nx x nx atoms, to the end of the window LATE) and its growth rate."""
     early, late = scaled(EARLY, cfl), scaled(LATE, cfl)
     variables: dict[str, object] = {"scheme": option.scheme, "strain": strain, "kx": mode.kx,
-                                    "ky": mode.ky, "nsteps": late[1], "cfl": cfl, "dx": DX, "nx": nx,
+                                    "ky": mode.ky, "nsteps": late[1], "cfl": cfl, "dx": DX, "hfac": HFAC, "nx": nx,
                                     "every": max(1, round(2 * CFL / cfl))}
     if option.pairx:
         variables["pairx"] = option.pairx
