@@ -141,6 +141,12 @@ def _tension_lattice(args: argparse.Namespace) -> int:
     return job(args)
 
 
+def _interface_lattice(args: argparse.Namespace) -> int:
+    from .interface_lattice import job
+
+    return job(args)
+
+
 def _time_step_limit(args: argparse.Namespace) -> int:
     from .time_step_limit import job
 
@@ -200,6 +206,9 @@ JOBS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[
     "tension-lattice": ("the tensile instability on a periodic lattice in uniform tension: growth rate of "
                         "small modes per scheme and option (examples/tension-lattice)", _options("tension_lattice"),
                         _tension_lattice),
+    "interface-lattice": ("a loaded contact at rest: growth rate of round-off and lattice modes at a "
+                          "compressed interface between two types, per scheme and option "
+                          "(examples/interface-lattice)", _options("interface_lattice"), _interface_lattice),
     "time-step-limit": ("the stability limit of the time step against the energy argument of the linearised "
                         "scheme (examples/time-step-limit)", _options("time_step_limit"), _time_step_limit),
     "bench": ("particle-steps per second against LAMMPS's own SPH styles (bench/results.json)",

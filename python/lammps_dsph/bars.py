@@ -36,6 +36,8 @@ class BarMeasures:
     striker_residual: float = NAN
     target_final: float = NAN
     energy_drift: float = NAN
+    vy_max: float = NAN                    # the largest |v_y| of any atom at the samples (exact: 0)
+    plateau_error: float = NAN             # max |interface stress / exact - 1| over 0.15-0.85 T
     steps: int = 0
     history: dict[str, list[float]] = field(default_factory=dict)
 
@@ -99,6 +101,23 @@ def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, h
     return float(np.mean(np.abs(list(column_errors(x, stress, dx, exact, np.abs(x) < half_width).values()))))
 
 
+def _interface_stress(x: np.ndarray, types: np.ndarray, sigma_xx: np.ndarray, dx: float) -> float:
+    """-sigma_xx averaged over the two particle columns on each side of the interface
+    (the striker's last atoms and the target's first)."""
+    x1, x2 = x[types == 1], x[types == 2]
+    near = ((types == 1) & (x > x1.max() - 2.0 * dx)) | ((types == 2) & (x < x2.min() + 2.0 * dx))
+    return float(-np.mean(sigma_xx[near]))
+
+
+def _plateau_error(hist: dict[str, list[float]], exact_stress: float, window: tuple[float, float] = (0.15, 0.85)) -> float:
+    """The largest |interface stress / exact - 1| of the samples between window[0] and
+    window[1] of the contact time (nan if none): a contact that breaks up or rattles
+    loses its plateau."""
+    errs = [abs(s / exact_stress - 1.0) for t, s in zip(hist["t"], hist["interface_stress"])
+            if window[0] <= t <= window[1]]
+    return max(errs) if errs else NAN
+
+
 def contact_time(striker: str) -> float:
     """T = 2L/c_L of the striker: the contact time of identical bars."""
     return 2.0 * L_BAR / ELASTIC[striker].c_long
@@ -116,7 +135,8 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
     chunk = max(1, nsteps // samples)
     session.run(0, post=False)
     e0 = _total_energy(session)
-    hist: dict[str, list[float]] = {"t": [], "striker": [], "target": []}
+    hist: dict[str, list[float]] = {"t": [], "striker": [], "target": [], "vy_max": [], "interface_stress": []}
+    dx = float(session.equal("dx"))
     at_quarter: tuple[float, float, float, float] | None = None
     done = 0
     while done < nsteps:
@@ -132,6 +152,8 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
         hist["t"].append(done * dt / period)
         hist["striker"].append(float(np.mean(vx[types == 1])))
         hist["target"].append(float(np.mean(vx[types == 2])))
+        hist["vy_max"].append(float(np.max(np.abs(session.atoms("v")[:, 1]))))
+        hist["interface_stress"].append(_interface_stress(x, types, session.compute_atom("solid")[:, stress_column], dx))
         if at_quarter is None and done >= quarter:
             sol = session.compute_atom("solid")
             zone = np.abs(x) < 0.25 * L_BAR
@@ -146,6 +168,7 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
                        interface_stress_l1=at_quarter[3], velocity_jump=at_quarter[2],
                        striker_residual=hist["striker"][-1],
                        target_final=hist["target"][-1], energy_drift=(_total_energy(session) - e0) / e0,
+                       vy_max=max(hist["vy_max"]), plateau_error=_plateau_error(hist, exact_stress),
                        steps=nsteps, history=hist)
 
 

@@ -96,7 +96,7 @@ PairSPHSolid::~PairSPHSolid()
      [interface paper|contact|riemann]
      [contact_velocity yes|no] [interface_tension yes|no]
      [artificial_stress eps n dp] [momentum standard|volume]
-     [momentum_correction yes|no] [reconstruction yes|no] [bmax b]
+     [interface_strain same|contact] [momentum_correction yes|no] [reconstruction yes|no] [bmax b]
      [energy auto|yes|no] [dim 1] [rcond r] [amin a] [density_correction matrix|trace]
    (doc/pair_sph_solid.rst)
 ------------------------------------------------------------------------- */
@@ -211,6 +211,9 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else if (key == "momentum") {
       o.momentum_form = pick({"standard", "volume"});
       iarg += 2;
+    } else if (key == "interface_strain") {
+      o.interface_strain = pick({"same", "contact"});
+      iarg += 2;
     } else if (key == "momentum_correction") {
       o.momentum_correction = yesno();
       iarg += 2;
@@ -256,7 +259,7 @@ void PairSPHSolid::settings(int narg, char **arg)
       error->all(FLERR,
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
                  "hourglass, stress_diffusion, interface, "
-                 "contact_velocity, interface_tension, artificial_stress, momentum, "
+                 "contact_velocity, interface_tension, interface_strain, artificial_stress, momentum, "
                  "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
     }
@@ -422,7 +425,14 @@ void PairSPHSolid::make_plan()
   if (o.reconstruction == 1 && !riemann)
     error->all(FLERR, "{}: reconstruction yes needs interface riemann (it reconstructs the states of "
                "its Riemann problem)", STYLE);
-  p.strain_contact = p.contact && !riemann;    // riemann: deviatoric rates from the same side
+  // the deviatoric rate takes the admitted contact pairs, like the density: then the
+  // strain rate that loads the stress is the one whose work the stress forces do
+  // across the interface (with the same side alone, a transverse mode of a loaded
+  // contact grows: examples/interface-lattice)
+  p.strain_contact = p.contact && o.interface_strain != 0;
+  if (o.interface_strain >= 0 && !p.contact)
+    error->all(FLERR, "{}: interface_strain needs contact pairs in the estimates (interface riemann or "
+               "contact, or contact_velocity yes)", STYLE);
   p.correction = o.momentum_correction >= 0 ? o.momentum_correction == 1 : riemann;
   // riemann: the B of the DSPH estimate with its admitted contact pairs, whatever
   // estimate the density and the strain rate take; otherwise that of the strain rate

@@ -44,6 +44,7 @@ class PairSPHSolid : public Pair {
     double astress_eps = 0.0, astress_dp = 0.0;    // artificial stress
     int astress_n = 4;
     int momentum_correction = -1;    // -1: as the interface model says
+    int interface_strain = -1;    // deviatoric rate: -1 as the interface model says, 0 same side, 1 + contact pairs
     int reconstruction = -1;    // riemann: states extrapolated to the pair midpoint (-1: yes)
     double bmax = 2.0;
     int energy_mode = -1;    // -1 auto, 0 no, 1 yes

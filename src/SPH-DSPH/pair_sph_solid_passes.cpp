@@ -297,7 +297,8 @@ void PairSPHSolid::density_finish(int iifrom, int iito)
      A_s^{gb} = sum_{j in side s} V_j (x_j - x_i)^g d_b W_ij
    s = same side, far side (contact pairs, their own velocity) and the
    contact pairs the interface model admits, with the interface velocity:
-     contact  approaching pairs, v_j -> v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j)
+     contact  approaching or compressed pairs, v_j -> 2 v* - v_i with
+              v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j) (stick)
      riemann  pairs in compression (t* < 0), v_j -> 2 v* - v_i with the normal
               part of v* the acoustic Riemann velocity u* (tangential: slip)
      SPH  L = G_same + G_far    CSPM L = (G_same + G_far)(A_same + A_far)^-1
@@ -429,16 +430,12 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
             if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
           }
         } else if (contact) {
-          double approach = 0.0;
-          for (int k = 0; k < D; ++k) approach += dv[k] * dx[k];
-          if (approach > 0.0) {
-            // G with the contact velocity: (v* - v_i) = Z_j/(Z_i+Z_j) (v_j - v_i)
-            const double zj = aj.Z, izz = 1.0 / (zi + zj);
+          if (terms::approaching<D>(dv, dx) || terms::compressive<D>(ai.t, aj.t, dx)) {
+            // the neighbour's velocity mirrored about the contact velocity
+            // v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j): (2 v* - v_i) - v_i = 2 Z_j/(Z_i+Z_j) (v_j - v_i)
+            pair_contact[pairs] = 1;
             double dvi[D], dvj[D];
-            for (int k = 0; k < D; ++k) {
-              dvi[k] = zj * izz * dv[k];
-              dvj[k] = zi * izz * dv[k];
-            }
+            terms::contact_mirror_increments<D>(zi, aj.Z, dv, dvi, dvj);
             terms::add_gradient<D>(si + S::GCON, si + S::ACON, wi, dvi, dx);
             if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
           }

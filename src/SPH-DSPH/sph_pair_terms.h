@@ -331,6 +331,40 @@ template <int D> inline double work(const double *f, const double *vij)
   return s;
 }
 
+// A contact pair whose atoms approach: (v_j - v_i) . (x_i - x_j) > 0
+template <int D> inline bool approaching(const double *dv, const double *dx)
+{
+  double s = 0.0;
+  for (int k = 0; k < D; ++k) s += dv[k] * dx[k];
+  return s > 0.0;
+}
+
+// A contact pair pressed together: the normal component of t_i + t_j along the pair
+// (t = sigma or sigma/rho^2, tension positive) is compressive, dx . (t_i + t_j) . dx < 0,
+// so that the pair's stress force pushes the two atoms apart
+template <int D> inline bool compressive(const double *ti, const double *tj, const double *dx)
+{
+  double s = 0.0;
+  for (int p = 0; p < D; ++p)
+    for (int q = 0; q < D; ++q) s += dx[p] * (ti[voigt(p, q)] + tj[voigt(p, q)]) * dx[q];
+  return s < 0.0;
+}
+
+// The velocity increments of a contact pair in the gradient sums of i and of j (the
+// argument dv = v_j - v_i, as add_gradient takes it for both): the other atom's velocity
+// mirrored about the impedance-weighted contact velocity v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j),
+//   for i: (2 v* - v_i) - v_i = 2 Z_j/(Z_i + Z_j) dv,   for j: 2 Z_i/(Z_i + Z_j) dv,
+// which for equal impedances is dv itself: the pair then enters as a same-side one
+template <int D>
+inline void contact_mirror_increments(double zi, double zj, const double *dv, double *dvi, double *dvj)
+{
+  const double fi = 2.0 * zj / (zi + zj), fj = 2.0 * zi / (zi + zj);
+  for (int k = 0; k < D; ++k) {
+    dvi[k] = fi * dv[k];
+    dvj[k] = fj * dv[k];
+  }
+}
+
 // Acoustic Riemann problem of a contact pair along e = (x_j - x_i)/r: with the
 // normal velocities u = v . e and normal stresses t = e . sigma . e (tension
 // positive), impedances Z = rho c_L, the interface velocity and traction

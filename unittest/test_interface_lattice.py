@@ -1,0 +1,56 @@
+"""A loaded contact at rest (examples/interface-lattice).
+
+The exact answer: two bodies pressed together under a uniform stress and left alone do
+not move.  The deck's state is an exact equilibrium of every scheme (the lattice keeps
+its spacing, rho from the linear EOS, m/rho = dx^2), seeded with a random velocity of
+1.5e-14 m/s (velocity ... loop geom) or one lattice mode of 1e-10 dx.  What the tests
+assert, with the growth rate of the largest speed per acoustic time dx/c_L
+(lammps_dsph.interface_lattice.growth_rate):
+- the default is stable in compression: every mode, equal and unequal materials, 300 MPa
+  and 1 GPa, 1 and 2 ranks, and at the time step of fix sph/solid/dt up to cfl 1;
+- the test can fail: the former default (the deviatoric rate from the same side alone,
+  interface_strain same) grows the transverse mode at about +0.05 per dx/c_L, and so
+  it is caught here.
+"""
+
+from __future__ import annotations
+
+import pytest
+from lammps_dsph.interface_lattice import LOADS, MODES, NOISE, OPTIONS, run_stack
+
+DEFAULT, FORMER = OPTIONS[0], OPTIONS[1]
+STEPS = 8000
+# the measured noise of a neutral run's rate over 8000 steps is a few 1e-5 per dx/c_L;
+# the former default's transverse mode grows at 5e-2
+STABLE = 2e-4
+
+
+def _stable(run) -> None:
+    assert run.completed, run.error
+    assert run.growth <= STABLE, (run.option, run.load, run.perturbation, run.growth)
+    assert run.vmax_peak < 1e-12, run.vmax_peak     # the noise itself is 1.5e-14 m/s
+
+
+@pytest.mark.parametrize("load", LOADS[:3], ids=lambda ld: ld.name)
+def test_the_default_keeps_a_compressed_contact_at_rest(load):
+    _stable(run_stack(DEFAULT, load, NOISE, nsteps=STEPS))
+
+
+@pytest.mark.parametrize("mode", MODES[1:], ids=lambda m: m.name)
+def test_no_lattice_mode_of_the_default_grows_at_the_interface(mode):
+    _stable(run_stack(DEFAULT, LOADS[0], mode, nsteps=STEPS))
+
+
+def test_the_stack_is_at_rest_on_two_ranks():
+    _stable(run_stack(DEFAULT, LOADS[2], NOISE, nsteps=STEPS, nprocs=2))
+
+
+@pytest.mark.parametrize("cfl", [0.3, 1.0])
+def test_stable_up_to_the_step_of_fix_sph_solid_dt(cfl):
+    _stable(run_stack(DEFAULT, LOADS[0], NOISE, nsteps=STEPS, cfl=cfl, adaptive=True))
+
+
+def test_the_one_sided_deviatoric_rate_grows_a_transverse_mode():
+    run = run_stack(FORMER, LOADS[0], NOISE, nsteps=3000)
+    assert run.growth > 0.02, run.growth
+    assert run.vmax_end > 1e3 * 1.5e-14
