@@ -24,7 +24,7 @@ import numpy as np
 from .runs import run_deck
 from .session import repo_root
 
-HISTORY = ("step", "time", "vmax", "kinetic")
+HISTORY = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U", "time", "vmax")
 NOISE_SPEED = 1.5e-14   # m/s, the largest speed of the deck's velocity create 1e-9 K
 LINEAR_LIMIT = 1e-6     # m/s: the fit ends where the largest speed first reaches it
 
@@ -41,6 +41,7 @@ class Option:
     scheme: str = "dsph"
     pairx: str = ""
     visc: str = "viscosity 0.5 0.5 0.1"
+    bonded: bool = False      # pair_coeff 1 2 interface continuous: one body, no contact
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,8 @@ class Load:
     pressure: float = 3e8
     pairx: str = ""           # keywords the load needs (tension: interface_tension yes)
     dim: int = 2
+    ncol: int = 40            # columns of each type, and rows (in 3D also the depth)
+    nrow: int = 8
 
 
 @dataclass(frozen=True)
@@ -103,6 +106,7 @@ OPTIONS = (
     Option("default, momentum_correction no", pairx="momentum_correction no"),
     Option("default, reconstruction no", pairx="reconstruction no"),
     Option("default, no viscosity", visc=""),
+    Option("default, no viscosity, one body (types bonded)", visc="", bonded=True),
     Option("default, hourglass 0.5", pairx="hourglass 0.5"),
 )
 LOADS = (
@@ -138,8 +142,8 @@ def run_stack(option: Option, load: Load, perturbation: Perturbation = NOISE, ns
     """One run of the deck and its growth rate."""
     values: dict[str, object] = {"scheme": option.scheme, "pairx": f"{option.pairx} {load.pairx}".strip(),
                                  "visc": option.visc, "mat2": load.mat2, "pressure": load.pressure,
-                                 "dim": load.dim, "nsteps": nsteps, "cfl": cfl, "adaptive": int(adaptive),
-                                 "every": every, **perturbation.variables(), **(variables or {})}
+                                 "dim": load.dim, "ncol": load.ncol, "nrow": load.nrow, "nsteps": nsteps, "cfl": cfl, "adaptive": int(adaptive),
+                                 "every": every, "bonded": int(option.bonded), **perturbation.variables(), **(variables or {})}
     run = run_deck(deck_path(), values, history=HISTORY, nprocs=nprocs,
                    label=f"{option.name} | {load.name} | {perturbation.name}")
     h = run.history
@@ -189,8 +193,8 @@ def measure(outdir: str, nsteps: int = 20000, workers: int = 2, long_steps: int 
     steps = _map([(o, LOADS[0], NOISE, round(nsteps * 0.3 / c), c) for o in (default, former)
                   for c in (0.3, 0.15, 0.075)], workers)
     adaptive = _map([(default, ld, NOISE, nsteps, c, True) for ld in LOADS[:3] for c in (0.3, 1.0)], workers)
-    long_loads = (LOADS[0], LOADS[1], LOADS[2], Load("Cu | Cu, 300 MPa, 3D", dim=3))
-    longs = _map([(o, ld, NOISE, long_steps if ld.dim == 2 else long_steps // 5, 0.3, False, 1, 500)
+    long_loads = (LOADS[0], LOADS[1], LOADS[2], Load("Cu | Cu, 300 MPa, 3D", dim=3, ncol=20, nrow=4))
+    longs = _map([(o, ld, NOISE, long_steps, 0.3, False, 1, 500)
                   for o in (default, OPTIONS[2]) for ld in long_loads], workers)
     out.update(loads=[asdict(r) for r in loads], modes=[asdict(r) for r in modes],
                time_steps=[asdict(r) for r in steps], adaptive=[asdict(r) for r in adaptive],
@@ -212,7 +216,7 @@ def measure(outdir: str, nsteps: int = 20000, workers: int = 2, long_steps: int 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "interface-lattice"))
     parser.add_argument("--steps", type=int, default=20000, help="steps of each run of the tables")
-    parser.add_argument("--long-steps", type=int, default=100000, help="steps of the long 2D runs (3D: a fifth)")
+    parser.add_argument("--long-steps", type=int, default=100000, help="steps of the long runs")
 
 
 def job(args: argparse.Namespace) -> int:

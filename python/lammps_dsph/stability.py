@@ -407,6 +407,56 @@ def degenerate_metrics(run: Run) -> Metrics:
     return {"all_finite": bool(finite), "max_speed": float(np.max(np.hypot(f["vx"], f["vy"])))}
 
 
+# -- loaded contacts left alone: the two-type stack at rest under 300 MPa, and a steel
+# block resting on an aluminium slab under gravity (10^5 steps, 2D and 3D)
+
+LONG_STEPS = 100000
+QUICK_STEPS = 10000
+
+
+def stack_variants(quick: bool) -> list[Variant]:
+    steps = str(QUICK_STEPS if quick else LONG_STEPS)
+    labels = {"2D, Cu | Cu, 300 MPa": {"dim": "2"},
+              "3D, Cu | Cu, 300 MPa": {"dim": "3", "ncol": "10", "nrow": "4"}}
+    return _variants("interface-lattice", labels, {"nsteps": steps, "every": "100" if quick else "500"})
+
+
+def stack_metrics(run: Run) -> Metrics:
+    """The largest speed (exact: 0; the perturbation is 1.5e-14 m/s) and its growth rate
+    per dx/c_L (interface_lattice.growth_rate)."""
+    from .interface_lattice import growth_rate
+
+    h = run.history
+    found = re.search(r"^STACK dx/cl ([-+0-9.eE]+)", run.text, re.M)
+    if not h or "vmax" not in h or not found:
+        return {}
+    return {"vmax_peak": float(np.nanmax(h["vmax"])), "vmax_end": float(h["vmax"][-1]),
+            "growth_per_dx_over_cl": growth_rate(h["time"], h["vmax"], float(found.group(1)))}
+
+
+def block_variants(quick: bool) -> list[Variant]:
+    common = {"nsteps": str(QUICK_STEPS if quick else LONG_STEPS), "ramp": str(2000 if quick else 20000),
+              "every": "100" if quick else "500"}
+    labels = {"2D": {"dim": "2"}, "3D": {"dim": "3", "nslab": "12", "nblock": "4"}}
+    return _variants("resting-block", labels, common)
+
+
+def block_metrics(run: Run) -> Metrics:
+    """The kinetic energy after gravity is ramped in: its largest value over the last
+    fifth of the run over that over the first fifth after the ramp (< 1: it decays)."""
+    h = run.history
+    if not h or "K" not in h:
+        return {}
+    ramp = float(run.variables.get("ramp", 20000))
+    after = h["step"] >= ramp
+    k = h["K"][after]
+    if len(k) < 10:
+        return {}
+    fifth = max(1, len(k) // 5)
+    return {"kinetic_ratio_late_to_early": float(np.max(k[-fifth:]) / np.max(k[:fifth])),
+            "kinetic_end_J": float(k[-1]), "vmax_end": float(h["vmax"][-1])}
+
+
 CASES: dict[str, Case] = {c.name: c for c in (
     Case("oscillating-plate", "Oscillating plate (Gray et al. 2001)", ("ytip",), plate_variants, plate_metrics,
          (3.0, 18.0)),
@@ -418,6 +468,10 @@ CASES: dict[str, Case] = {c.name: c for c in (
          whipple_variants, whipple_metrics, (2.0, 4.0), timeout=1800.0),
     Case("degenerate", "Degenerate configurations", (), degenerate_variants, degenerate_metrics, (0.2, 0.2),
          timeout=120.0),
+    Case("interface-lattice", "A compressed two-type stack at rest (10^5 steps)", ("time", "vmax"),
+         stack_variants, stack_metrics, (5.0, 45.0)),
+    Case("resting-block", "Steel block resting on an aluminium slab under gravity (10^5 steps)",
+         ("time", "vmax", "K_block"), block_variants, block_metrics, (5.0, 50.0)),
 )}
 
 
@@ -498,6 +552,11 @@ def case_note(case: Case, m: Metrics) -> str:
                 f"front {_num(m, 'front_velocity_over_impact'):.2f} v0")
     if case.name == "degenerate" and "all_finite" in m:
         return "finite" if m["all_finite"] else "NaN"
+    if case.name == "interface-lattice" and "vmax_peak" in m:
+        return (f"max \\|v\\| {_num(m, 'vmax_peak'):.1e} m/s, growth {_num(m, 'growth_per_dx_over_cl'):+.4f} "
+                f"per dx/c_L")
+    if case.name == "resting-block" and "kinetic_ratio_late_to_early" in m:
+        return f"K late/early {_num(m, 'kinetic_ratio_late_to_early'):.2f}, max \\|v\\| end {_num(m, 'vmax_end'):.1e} m/s"
     return ""
 
 
