@@ -109,7 +109,8 @@ def _interface_stress(x: np.ndarray, types: np.ndarray, sigma_xx: np.ndarray, dx
     return float(-np.mean(sigma_xx[near]))
 
 
-def _plateau_error(hist: dict[str, list[float]], exact_stress: float, window: tuple[float, float] = (0.15, 0.85)) -> float:
+def _plateau_error(hist: dict[str, list[float]], exact_stress: float,
+                   window: tuple[float, float] = (0.15, 0.85)) -> float:
     """The largest |interface stress / exact - 1| of the samples between window[0] and
     window[1] of the contact time (nan if none): a contact that breaks up or rattles
     loses its plateau."""
@@ -153,7 +154,8 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
         hist["striker"].append(float(np.mean(vx[types == 1])))
         hist["target"].append(float(np.mean(vx[types == 2])))
         hist["vy_max"].append(float(np.max(np.abs(session.atoms("v")[:, 1]))))
-        hist["interface_stress"].append(_interface_stress(x, types, session.compute_atom("solid")[:, stress_column], dx))
+        sigma = session.compute_atom("solid")[:, stress_column]
+        hist["interface_stress"].append(_interface_stress(x, types, sigma, dx))
         if at_quarter is None and done >= quarter:
             sol = session.compute_atom("solid")
             zone = np.abs(x) < 0.25 * L_BAR

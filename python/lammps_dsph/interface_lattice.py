@@ -133,7 +133,7 @@ def growth_rate(time: np.ndarray, vmax: np.ndarray, dx_cl: float, limit: float =
     if not (early.max() > 0.0 and late.max() > 0.0):
         return math.nan
     span = 0.5 * (t[end - k] + t[end - 1]) - 0.5 * (t[1] + t[k])
-    return math.log(late.max() / early.max()) / span
+    return float(math.log(late.max() / early.max()) / span)
 
 
 def run_stack(option: Option, load: Load, perturbation: Perturbation = NOISE, nsteps: int = 20000,
@@ -142,8 +142,9 @@ def run_stack(option: Option, load: Load, perturbation: Perturbation = NOISE, ns
     """One run of the deck and its growth rate."""
     values: dict[str, object] = {"scheme": option.scheme, "pairx": f"{option.pairx} {load.pairx}".strip(),
                                  "visc": option.visc, "mat2": load.mat2, "pressure": load.pressure,
-                                 "dim": load.dim, "ncol": load.ncol, "nrow": load.nrow, "nsteps": nsteps, "cfl": cfl, "adaptive": int(adaptive),
-                                 "every": every, "bonded": int(option.bonded), **perturbation.variables(), **(variables or {})}
+                                 "dim": load.dim, "ncol": load.ncol, "nrow": load.nrow, "nsteps": nsteps,
+                                 "cfl": cfl, "adaptive": int(adaptive), "every": every,
+                                 "bonded": int(option.bonded), **perturbation.variables(), **(variables or {})}
     run = run_deck(deck_path(), values, history=HISTORY, nprocs=nprocs,
                    label=f"{option.name} | {load.name} | {perturbation.name}")
     h = run.history
@@ -180,10 +181,10 @@ def table(runs: Sequence[StackRun], rows: Sequence[str], columns: Sequence[str],
 
 def _map(jobs: Sequence[tuple[object, ...]], workers: int) -> list[StackRun]:
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(lambda a: run_stack(*a), jobs))  # type: ignore[arg-type]
+        return list(pool.map(lambda a: run_stack(*a), jobs))
 
 
-def measure(outdir: str, nsteps: int = 20000, workers: int = 2, long_steps: int = 100000) -> dict[str, object]:
+def measure(outdir: str, nsteps: int = 12000, workers: int = 2, long_steps: int = 100000) -> dict[str, object]:
     """The tables of the README: every option on every load (the noise), the default's
     and the former default's modes, the time-step series and the long runs."""
     out: dict[str, object] = {"nsteps": nsteps}
@@ -215,11 +216,12 @@ def measure(outdir: str, nsteps: int = 20000, workers: int = 2, long_steps: int 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "interface-lattice"))
-    parser.add_argument("--steps", type=int, default=20000, help="steps of each run of the tables")
+    parser.add_argument("--steps", type=int, default=12000, help="steps of each run of the tables")
+    parser.add_argument("--workers", type=int, default=2, help="runs at a time")
     parser.add_argument("--long-steps", type=int, default=100000, help="steps of the long runs")
 
 
 def job(args: argparse.Namespace) -> int:
     os.makedirs(args.out, exist_ok=True)
-    measure(args.out, nsteps=args.steps, long_steps=args.long_steps)
+    measure(args.out, nsteps=args.steps, workers=args.workers, long_steps=args.long_steps)
     return 0

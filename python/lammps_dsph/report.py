@@ -280,6 +280,9 @@ def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
         progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
         deck = os.path.join(root, "examples", "bars", "in.bars")
         return pb.bar_problems(deck, FULL.bars, progress, peer_root=root, peer_resolutions=FULL.bars_peer)
+    if group == "blocks":
+        progress.plan(pb.separating_costs(FULL.separating))
+        return pb.separating_problem(root, FULL.separating, progress)
     progress.plan(pb.shock_costs(FULL.shock, pb.LIU) + pb.shock_costs(FULL.sod, pb.SOD))
     deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
     return (pb.shock_problem(deck, FULL.shock, progress, pb.LIU)
@@ -290,6 +293,7 @@ def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
 # for "stability" and "taylor" no problem but the report's section of that title
 REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
     "bars": lambda problem: problem.startswith("bars-"),
+    "blocks": lambda problem: problem == "separating-blocks",
     "shock-tubes": lambda problem: problem in ("shock-tube", "sod"),
     "stability": lambda problem: False,
     "taylor": lambda problem: False,

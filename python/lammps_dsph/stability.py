@@ -232,10 +232,16 @@ class Case:
     metrics: Callable[[Run], Metrics]
     seconds: tuple[float, float]   # expected seconds per run (quick, full), for the time left
     timeout: float = 900.0
+    results: str = "results.json"  # the file of the example folder the table's runs go to
 
     @property
     def deck(self) -> pathlib.Path:
         return examples_dir() / self.name / f"in.{self.name}"
+
+    @property
+    def figure(self) -> str:
+        """The figure's file in the example folder: <case>.png, or named as the results file."""
+        return f"{self.name}.png" if self.results == "results.json" else self.results.replace(".json", ".png")
 
 
 def run_variant(case: Case, variant: Variant, out_dir: pathlib.Path, timeout: float | None = None) -> Run:
@@ -412,13 +418,15 @@ def degenerate_metrics(run: Run) -> Metrics:
 
 LONG_STEPS = 100000
 QUICK_STEPS = 10000
+LONG_LOAD_SCHEMES = ("sph_contact", "dsph_contact", "dsph")    # 10^5 steps each: SPH, contact, default
 
 
 def stack_variants(quick: bool) -> list[Variant]:
     steps = str(QUICK_STEPS if quick else LONG_STEPS)
     labels = {"2D, Cu | Cu, 300 MPa": {"dim": "2"},
               "3D, Cu | Cu, 300 MPa": {"dim": "3", "ncol": "10", "nrow": "4"}}
-    return _variants("interface-lattice", labels, {"nsteps": steps, "every": "100" if quick else "500"})
+    return [v for v in _variants("interface-lattice", labels, {"nsteps": steps, "every": "100" if quick else "500"})
+            if v.scheme in LONG_LOAD_SCHEMES]
 
 
 def stack_metrics(run: Run) -> Metrics:
@@ -438,7 +446,7 @@ def block_variants(quick: bool) -> list[Variant]:
     common = {"nsteps": str(QUICK_STEPS if quick else LONG_STEPS), "ramp": str(2000 if quick else 20000),
               "every": "100" if quick else "500"}
     labels = {"2D": {"dim": "2"}, "3D": {"dim": "3", "nslab": "12", "nblock": "4"}}
-    return _variants("resting-block", labels, common)
+    return [v for v in _variants("resting-block", labels, common) if v.scheme in LONG_LOAD_SCHEMES]
 
 
 def block_metrics(run: Run) -> Metrics:
@@ -469,7 +477,7 @@ CASES: dict[str, Case] = {c.name: c for c in (
     Case("degenerate", "Degenerate configurations", (), degenerate_variants, degenerate_metrics, (0.2, 0.2),
          timeout=120.0),
     Case("interface-lattice", "A compressed two-type stack at rest (10^5 steps)", ("time", "vmax"),
-         stack_variants, stack_metrics, (5.0, 45.0)),
+         stack_variants, stack_metrics, (5.0, 45.0), results="stability.json"),
     Case("resting-block", "Steel block resting on an aluminium slab under gravity (10^5 steps)",
          ("time", "vmax", "K_block"), block_variants, block_metrics, (5.0, 50.0)),
 )}
@@ -556,7 +564,8 @@ def case_note(case: Case, m: Metrics) -> str:
         return (f"max \\|v\\| {_num(m, 'vmax_peak'):.1e} m/s, growth {_num(m, 'growth_per_dx_over_cl'):+.4f} "
                 f"per dx/c_L")
     if case.name == "resting-block" and "kinetic_ratio_late_to_early" in m:
-        return f"K late/early {_num(m, 'kinetic_ratio_late_to_early'):.2f}, max \\|v\\| end {_num(m, 'vmax_end'):.1e} m/s"
+        return (f"K late/early {_num(m, 'kinetic_ratio_late_to_early'):.2f}, "
+                f"max \\|v\\| end {_num(m, 'vmax_end'):.1e} m/s")
     return ""
 
 
@@ -686,11 +695,11 @@ def write_examples_from(results: dict[str, list[Row]]) -> None:
             refname = reference_log_name(run.text or "", f"{name}.{slug(run.label)}.{run.scheme}")
             (refdir / refname).write_text(reference_log(run.text, keep_rows=12) if run.text else "(no log)\n")
         data["variants"] = variants
-        old_results = folder / "results.json"
+        old_results = folder / case.results
         if old_results.exists() and "period_convergence" in json.loads(old_results.read_text()):
             data["period_convergence"] = json.loads(old_results.read_text())["period_convergence"]
         old_results.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
-        FIGURES[name]([r for _, r, _, _ in items], folder / f"{name}.png")
+        FIGURES[name]([r for _, r, _, _ in items], folder / case.figure)
 
 
 PLATE_CONVERGENCE_DX = (0.004, 0.002, 0.001)

@@ -155,9 +155,28 @@ def degenerate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
     plt.close(fig)
 
 
+def _history_figure(column: str, ylabel: str) -> Callable[[Sequence[Run], pathlib.Path], None]:
+    """A history column of every run against the step, on a log scale (the long loads)."""
+    def figure(runs: Sequence[Run], path: pathlib.Path) -> None:
+        plt = pyplot()
+        fig, ax = plt.subplots(figsize=(6.5, 3.6), constrained_layout=True)
+        for r in runs:
+            if r.history and column in r.history:
+                ax.semilogy(r.history["step"], np.abs(r.history[column]) + 1e-30, label=title(r))
+        ax.set_xlabel("step")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=6)
+        ax.grid(alpha=0.3)
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+    return figure
+
+
 FIGURES: dict[str, Callable[[Sequence[Run], pathlib.Path], None]] = {
     "oscillating-plate": plate_figure, "rubber-rings": rings_figure, "stiff-contrast": stiff_figure,
-    "whipple-shield": whipple_figure, "degenerate": degenerate_figure}
+    "whipple-shield": whipple_figure, "degenerate": degenerate_figure,
+    "interface-lattice": _history_figure("vmax", "largest speed (m/s)"),
+    "resting-block": _history_figure("K", "kinetic energy (J, per m in 2D)")}
 
 
 def summary_figure(rows: Sequence[Row], path: pathlib.Path) -> None:

@@ -228,7 +228,8 @@ void FixSPHSolid::check_start_state()
    a message found on some ranks, reported by all ranks: the one of the atom
    with the smallest ID (first > 0 on the ranks that found one). error->all
    prints it once from rank 0; error->one on another rank can lose its output
-   when the abort ends the job first
+   when the abort ends the job first (the start-of-run check and the per-step
+   guard rails; one MPI_Allreduce per call)
 ------------------------------------------------------------------------- */
 
 void FixSPHSolid::error_all_from_owner(tagint first, const std::string &msg)
@@ -294,6 +295,8 @@ void FixSPHSolid::initial_integrate(int)
     restore_rates();
     restore_pending_ = false;
   }
+  tagint bad = 0;    // the first atom of this rank that fails the guard rail, and why
+  std::string why;
 
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
@@ -310,20 +313,23 @@ void FixSPHSolid::initial_integrate(int)
     // guard rail: no particle may move more than its smoothing length h in one step
     const double h = pair_->smoothing_length(type[i]);
     const double step2 = dtv_ * dtv_ * (vh[0] * vh[0] + vh[1] * vh[1] + vh[2] * vh[2]);
-    if (!std::isfinite(step2))
-      error->one(FLERR,
-                 "{}: step {}: atom {} (type {}) has a non-finite velocity or force: v = ({}, {}, "
-                 "{}), f = ({}, {}, {}); the state was set to NaN or inf (a command or a Python "
-                 "call between runs), or the run is unstable",
-                 STYLE, update->ntimestep, atom->tag[i], type[i], v[i][0], v[i][1], v[i][2],
-                 f[i][0], f[i][1], f[i][2]);
-    if (!(step2 < h * h))
-      error->one(FLERR,
-                 "{}: step {}: atom {} (type {}) moved {} in one step, more than h = {} (v = ({}, "
-                 "{}, {})); the run is unstable: reduce the time step, raise the artificial "
-                 "viscosity or check the interface options",
-                 STYLE, update->ntimestep, atom->tag[i], type[i], std::sqrt(step2), h, vh[0],
-                 vh[1], vh[2]);
+    if (!bad && !std::isfinite(step2)) {
+      bad = atom->tag[i];
+      why = fmt::format(
+          "{}: step {}: atom {} (type {}) has a non-finite velocity or force: v = ({}, {}, "
+          "{}), f = ({}, {}, {}); the state was set to NaN or inf (a command or a Python "
+          "call between runs), or the run is unstable",
+          STYLE, update->ntimestep, atom->tag[i], type[i], v[i][0], v[i][1], v[i][2], f[i][0],
+          f[i][1], f[i][2]);
+    } else if (!bad && !(step2 < h * h)) {
+      bad = atom->tag[i];
+      why = fmt::format(
+          "{}: step {}: atom {} (type {}) moved {} in one step, more than h = {} (v = ({}, "
+          "{}, {})); the run is unstable: reduce the time step, raise the artificial "
+          "viscosity or check the interface options",
+          STYLE, update->ntimestep, atom->tag[i], type[i], std::sqrt(step2), h, vh[0], vh[1],
+          vh[2]);
+    }
     double *st = state_[i];
     if (!pair_work)
       for (int k = 0; k < 3; ++k) st[C_VPRED + k] = vh[k] + dtfm * f[i][k];
@@ -347,6 +353,7 @@ void FixSPHSolid::initial_integrate(int)
       if (energy) e[i] += dtv_ * de[i];
     }
   }
+  error_all_from_owner(bad, why);
 }
 
 /* ----------------------------------------------------------------------
@@ -460,6 +467,8 @@ void FixSPHSolid::final_integrate()
   // the largest sigma_vm / Y that the force evaluation of this step saw
   yield_ratio_last_ = pair_->yield_ratio_local();
   yield_ratio_run_ = std::max(yield_ratio_run_, yield_ratio_last_);
+  tagint bad = 0;    // the first atom of this rank with a bad state, and why
+  std::string why;
 
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
@@ -483,14 +492,16 @@ void FixSPHSolid::final_integrate()
       if (continuity) rho[i] = st[C_RHO0] + dtf_ * (st[C_DRHO0] + drho[i]);
       if (energy) e[i] = st[C_E0] + dtf_ * (st[C_DE0] + de[i]);
     }
-    if (!(rho[i] > rhomin_ * pair_->material(type[i]).rho0) ||
-        !std::isfinite(v[i][0] + v[i][1] + v[i][2] + e[i]))
-      error->one(FLERR,
-                 "{}: step {}: atom {} (type {}) has rho = {} (rhomin {} rho0), v = ({}, {}, {}), "
-                 "e = {}; the run is unstable: reduce the time step, raise the artificial "
-                 "viscosity, enable artificial stress (tension) or check the interface options",
-                 STYLE, update->ntimestep, atom->tag[i], type[i], rho[i], rhomin_, v[i][0],
-                 v[i][1], v[i][2], e[i]);
+    if (!bad && (!(rho[i] > rhomin_ * pair_->material(type[i]).rho0) ||
+                 !std::isfinite(v[i][0] + v[i][1] + v[i][2] + e[i]))) {
+      bad = atom->tag[i];
+      why = fmt::format(
+          "{}: step {}: atom {} (type {}) has rho = {} (rhomin {} rho0), v = ({}, {}, {}), "
+          "e = {}; the run is unstable: reduce the time step, raise the artificial "
+          "viscosity, enable artificial stress (tension) or check the interface options",
+          STYLE, update->ntimestep, atom->tag[i], type[i], rho[i], rhomin_, v[i][0], v[i][1],
+          v[i][2], e[i]);
+    }
 
     if (!leapfrog) continue;    // a fluid on the pair's fused pass: L = 0, no strain
     const double *L = st + C_L;
@@ -501,6 +512,7 @@ void FixSPHSolid::final_integrate()
     st[C_STRAIN + 4] += dtv_ * 0.5 * (L[2] + L[6]);
     st[C_STRAIN + 5] += dtv_ * 0.5 * (L[5] + L[7]);
   }
+  error_all_from_owner(bad, why);
   save_rates();
   check_fallbacks();
 }

@@ -297,7 +297,7 @@ void PairSPHSolid::density_finish(int iifrom, int iito)
      A_s^{gb} = sum_{j in side s} V_j (x_j - x_i)^g d_b W_ij
    s = same side, far side (contact pairs, their own velocity) and the
    contact pairs the interface model admits, with the interface velocity:
-     contact  approaching or compressed pairs, v_j -> 2 v* - v_i with
+     contact  pairs in compression (t* < 0, as riemann), v_j -> 2 v* - v_i with
               v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j) (stick)
      riemann  pairs in compression (t* < 0), v_j -> 2 v* - v_i with the normal
               part of v* the acoustic Riemann velocity u* (tangential: slip)
@@ -430,7 +430,17 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
             if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
           }
         } else if (contact) {
-          if (terms::approaching<D>(dv, dx) || terms::compressive<D>(ai.t, aj.t, dx)) {
+          // admitted as the riemann interface admits a pair: in compression, t* < 0
+          double e[D], ui = 0.0, uj = 0.0;
+          for (int k = 0; k < D; ++k) {
+            e[k] = -dx[k] / r;
+            ui += vi[k] * e[k];
+            uj += aj.v[k] * e[k];
+          }
+          const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
+          const double scj = volume_form ? 1.0 : aj.rho * aj.rho;
+          if (terms::riemann_interface(zi, ui, terms::normal_component<D>(ai.t, e) * sci, aj.Z, uj,
+                                       terms::normal_component<D>(aj.t, e) * scj).t < 0.0) {
             // the neighbour's velocity mirrored about the contact velocity
             // v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j): (2 v* - v_i) - v_i = 2 Z_j/(Z_i+Z_j) (v_j - v_i)
             pair_contact[pairs] = 1;

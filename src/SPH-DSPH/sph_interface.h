@@ -10,8 +10,8 @@
    (j in Omega_2(i)).  Which sums a neighbour enters, per estimate:
      SPH, CSPM   every neighbour (Omega)
      DSPH        Omega_1, plus the contact pairs the interface model admits
-                 with their interface velocity (contact: approaching or
-                 compressed pairs, mirrored about the impedance-weighted
+                 with their interface velocity (contact: pairs in
+                 compression, mirrored about the impedance-weighted
                  velocity; riemann: pairs in compression, acoustic Riemann
                  velocity; paper: none), for the density and the strain rate
    Details: src/SPH-DSPH/README.md, doc/pair_sph_solid.rst.
@@ -31,7 +31,7 @@ enum Estimate { EST_SPH = 0, EST_CSPM = 1, EST_DSPH = 2 };
 // how a discontinuous (contact) pair couples in the DSPH estimates and the forces
 enum class InterfaceModel {
   PAPER,      // the source paper: one-sided estimates, forces over all pairs (tension too)
-  CONTACT,    // approaching or compressed pairs, mirrored about the impedance-weighted velocity; no tension
+  CONTACT,    // pairs in compression, mirrored about the impedance-weighted velocity; no tension
   RIEMANN     // pairs in compression with the acoustic Riemann velocity; no tension
 };
 

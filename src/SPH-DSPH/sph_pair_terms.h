@@ -331,25 +331,6 @@ template <int D> inline double work(const double *f, const double *vij)
   return s;
 }
 
-// A contact pair whose atoms approach: (v_j - v_i) . (x_i - x_j) > 0
-template <int D> inline bool approaching(const double *dv, const double *dx)
-{
-  double s = 0.0;
-  for (int k = 0; k < D; ++k) s += dv[k] * dx[k];
-  return s > 0.0;
-}
-
-// A contact pair pressed together: the normal component of t_i + t_j along the pair
-// (t = sigma or sigma/rho^2, tension positive) is compressive, dx . (t_i + t_j) . dx < 0,
-// so that the pair's stress force pushes the two atoms apart
-template <int D> inline bool compressive(const double *ti, const double *tj, const double *dx)
-{
-  double s = 0.0;
-  for (int p = 0; p < D; ++p)
-    for (int q = 0; q < D; ++q) s += dx[p] * (ti[voigt(p, q)] + tj[voigt(p, q)]) * dx[q];
-  return s < 0.0;
-}
-
 // The velocity increments of a contact pair in the gradient sums of i and of j (the
 // argument dv = v_j - v_i, as add_gradient takes it for both): the other atom's velocity
 // mirrored about the impedance-weighted contact velocity v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j),

@@ -831,17 +831,8 @@ static void test_pair_terms()
     const double t[6] = {1.0, 2.0, 0.0, 0.5, 0.0, 0.0}, n[2] = {std::sqrt(0.5), std::sqrt(0.5)};
     check(close(normal_component<2>(t, n), 2.0, 1e-15), "normal_component e.t.e");
   }
-  // the contact interface: which pairs it admits, and the mirrored contact velocity
+  // the contact interface: the mirrored contact velocity
   {
-    const double dx[2] = {1.0, 0.0};              // x_i - x_j: j on i's left
-    const double toward[2] = {0.5, 3.0}, away[2] = {-0.5, 3.0};    // v_j - v_i
-    check(approaching<2>(toward, dx) && !approaching<2>(away, dx), "approaching: the normal part of v_j - v_i");
-    const double pressed[6] = {-2.0, 5.0, -1.0, 4.0, 0.0, 0.0}, pulled[6] = {1.0, -9.0, 0.0, -4.0, 0.0, 0.0};
-    const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    check(compressive<2>(pressed, zero, dx) && !compressive<2>(pulled, zero, dx) &&
-              !compressive<2>(zero, zero, dx),
-          "compressive: the normal stress along the pair (shear and sigma_yy do not count)");
-    check(compressive<2>(pressed, pulled, dx) == (pressed[0] + pulled[0] < 0.0), "compressive: t_i + t_j");
     double dvi[2], dvj[2];
     const double dv[2] = {2.0, -4.0};
     contact_mirror_increments<2>(3.0, 1.0, dv, dvi, dvj);
