@@ -8,6 +8,8 @@ STAMP_INSTALL := $(VENV)/.stamp-install
 SOURCES := $(wildcard src/SPH-DSPH/*.h src/SPH-DSPH/*.cpp python/lammps_dsph/*.py) \
            CMakeLists.txt setup.py pyproject.toml
 PYTEST_ARGS ?=
+# pytest-xdist workers: both cores of the 2-core machines
+PYTEST_WORKERS ?= 2
 
 .PHONY: all venv install run lint test test-intree report bench clean distclean
 
@@ -41,7 +43,7 @@ lint: venv
 	$(VENV)/bin/mypy
 
 test: install lint
-	$(PY) -m pytest -q $(PYTEST_ARGS)
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) $(PYTEST_ARGS)
 
 report: install
 	$(PY) -m lammps_dsph report $(if $(QUICK),--quick,) $(if $(DT_SERIES),--dt-series,)
@@ -71,7 +73,7 @@ test-intree:
 	  DSPH_MPIEXEC="mpirun --allow-run-as-root --oversubscribe" \
 	  DSPH_PLUGIN_DIR=$(CURDIR)/build/no-plugins \
 	  DSPH_TEST_PLUGIN=$$($(INTREE_VENV)/bin/python -c "import lammps_dsph, os; print(os.path.join(os.path.dirname(lammps_dsph.__file__), 'plugin', 'dsphplugin.so'))") \
-	  $(INTREE_VENV)/bin/python -m pytest -q --ignore=unittest/test_yaml_regression.py $(PYTEST_ARGS)
+	  $(INTREE_VENV)/bin/python -m pytest -q -n $(PYTEST_WORKERS) --ignore=unittest/test_yaml_regression.py $(PYTEST_ARGS)
 
 clean:
 	rm -rf build *.egg-info python/*.egg-info $(STAMP_INSTALL)

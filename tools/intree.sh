@@ -119,10 +119,9 @@ gtest_tar="$CACHE/googletest-$gtest_ver.tar.gz"
 [ -f "$gtest_tar" ] || tar czf "$gtest_tar" -C /usr/src googletest
 gtest_sha=$(sha256sum "$gtest_tar" | cut -d' ' -f1)
 
-if [ ! -x "$VENV/bin/python" ]; then
-  python3 -m venv "$VENV"
-  "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$ROOT/requirements-intree.txt"
-fi
+[ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
+# (every time: a no-op when the pins are installed, an update when they changed)
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -r "$ROOT/requirements-intree.txt"
 
 cmake -S "$SRC/cmake" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DBUILD_MPI=on -DBUILD_SHARED_LIBS=on -DBUILD_OMP=on -DLAMMPS_EXCEPTIONS=on \
