@@ -233,6 +233,7 @@ class Case:
     seconds: tuple[float, float]   # expected seconds per run (quick, full), for the time left
     timeout: float = 900.0
     results: str = "results.json"  # the file of the example folder the table's runs go to
+    energy_conserved: bool = True  # False: K + sum m e is not conserved (external work, U unused)
 
     @property
     def deck(self) -> pathlib.Path:
@@ -477,9 +478,9 @@ CASES: dict[str, Case] = {c.name: c for c in (
     Case("degenerate", "Degenerate configurations", (), degenerate_variants, degenerate_metrics, (0.2, 0.2),
          timeout=120.0),
     Case("interface-lattice", "A compressed two-type stack at rest (10^5 steps)", ("time", "vmax"),
-         stack_variants, stack_metrics, (5.0, 45.0), results="stability.json"),
+         stack_variants, stack_metrics, (5.0, 45.0), results="stability.json", energy_conserved=False),
     Case("resting-block", "Steel block resting on an aluminium slab under gravity (10^5 steps)",
-         ("time", "vmax", "K_block"), block_variants, block_metrics, (5.0, 50.0)),
+         ("time", "vmax", "K_block"), block_variants, block_metrics, (5.0, 50.0), energy_conserved=False),
 )}
 
 
@@ -575,8 +576,9 @@ def markdown_table(rows: Sequence[Row]) -> str:
     lines = []
     for case, run, row, m in rows:
         status = "completed" if row["completed"] else f"stopped: `{row.get('error', '')}`"
+        drift = _fmt(row.get('energy_drift')) if case.energy_conserved else "n/a"
         lines.append(f"| {case.name} | {run.label} | {scheme_label(run)} | {status} | "
-                     f"{_fmt(row.get('energy_drift'))} | {_fmt(row.get('min_rho_rel'), '.3f')} | "
+                     f"{drift} | {_fmt(row.get('min_rho_rel'), '.3f')} | "
                      f"{_fmt(row.get('max_fallbacks'))} | {_fmt(row.get('dt_min'))} | {_fmt(row.get('dt_max'))} | "
                      f"{case_note(case, m)} |")
     return head + "\n".join(lines) + "\n"
@@ -593,9 +595,12 @@ def summary_sentences(rows: Sequence[Row]) -> str:
         for scheme in SCHEMES:
             label = schemes.load().label(scheme)
             mine = [(r, row, m) for r, row, m in sel if r.scheme == scheme]
+            if not mine:
+                continue
             ok = [(r, row, m) for r, row, m in mine if row["completed"]]
             failed = [(r, row) for r, row, m in mine if not row["completed"]]
-            drift = [abs(_num(row, "energy_drift")) for r, row, m in ok if "energy_drift" in row]
+            drift = [abs(_num(row, "energy_drift")) for r, row, m in ok
+                     if "energy_drift" in row and CASES[name].energy_conserved]
             text = f"{label} completed {len(ok)} of {len(mine)}"
             if drift:
                 rho = min(_num(row, "min_rho_rel") for r, row, m in ok)
