@@ -85,14 +85,17 @@ def test_whipple_sph_2d_coarse_debris_cloud(tmp_path):
 
 
 def test_unstable_run_stops_with_a_guard_rail(tmp_path):
-    # the previous default (DSPH, contact interface) goes unstable on the coarse rubber
-    # rings without artificial stress (measured: rho < 0 at step 1401); a guard rail
-    # must stop it with an ERROR, not a NaN state, a crash or a hung run.  If this
+    # the paper's interface (tension across the type pair, no contact velocity) on a
+    # compressed two-type stack at rest goes unstable from round-off (measured: an atom
+    # moved more than h at step 1789, examples/interface-lattice); a guard rail must stop
+    # it with an ERROR, not a NaN state, a crash or a hung run.  (The contact interface
+    # on the coarse rubber rings, used here before, is stable since 2026-12-24.)  If this
     # variant becomes stable, move the test to another unstable deck.
-    run = _run(tmp_path, "rubber-rings", "dsph_contact", dx="0.002", every="1", tend="0.012", astress="")
+    run = _run(tmp_path, "interface-lattice", "dsph_paper_interface", nsteps="4000", every="50")
     assert not run.completed
     assert "ERROR" in run.error and ("rhomin" in run.error or "dtmin" in run.error
-                                     or "moved" in run.error or "energy/growth" in run.error), run.error
+                                     or "moved" in run.error or "energy/growth" in run.error
+                                     or "non-finite" in run.error), run.error
     assert "Segmentation" not in run.error
 
 
@@ -134,12 +137,9 @@ def test_corrected_momentum_keeps_dsph_stable(tmp_path, case, variables):
     # the default (Riemann interface, corrected stress forces: the forces do exactly
     # the work sigma : L that the stress and density updates see) on the coarse
     # tensile runs where the earlier default stopped (plate without artificial stress,
-    # rings: rho < 0, Whipple: dt below dtmin; with the leapfrog of fix sph/solid the
-    # contact-interface default still stops on the rings).  Measured: energy errors
+    # rings: rho < 0, Whipple: dt below dtmin; the contact interface, which stopped on
+    # the rings until it admitted the pairs in compression, 2026-12-24, completes them).  Measured: energy errors
     # 7.6e-6 (plate, 0.4 s), 6.9e-4 (rings, 12 ms), 1.2e-4 (Whipple, 8 us after contact).
-    if case == "rubber-rings":
-        plain = _run(tmp_path, case, "dsph_contact", **variables)
-        assert not plain.completed
     run = _run(tmp_path, case, "dsph", **variables)
     assert run.completed, run.error
     row = st.table_row(run)
