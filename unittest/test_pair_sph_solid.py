@@ -488,6 +488,11 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
     ("pair_style sph/solid interface contact reconstruction yes\n"
      "pair_coeff * * rho0 1 h 0.0012 eos linear 1\nfix i all sph/solid\nrun 0\n",
      ["Pair sph/solid", "reconstruction yes needs interface riemann"]),
+    ("pair_style sph/solid interface_strain both\n", ["Pair sph/solid", "interface_strain 'both' unknown",
+                                                     "same or contact"]),
+    ("pair_style sph/solid interface paper interface_strain same\n"
+     "pair_coeff * * rho0 1 h 0.0012 eos linear 1\nfix i all sph/solid\nrun 0\n",
+     ["Pair sph/solid", "interface_strain needs contact pairs"]),
     ("pair_style sph/solid density sum\n", ["Pair sph/solid", "density 'sum' unknown",
                                              "continuity or summation or interface_summation"]),
     ("pair_style sph/solid viscosity_reconstruction maybe\n",
