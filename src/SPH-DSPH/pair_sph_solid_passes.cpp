@@ -398,8 +398,9 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
           terms::add_gradient<D>(sj + S::GFAR, sj + S::AFAR, wj, dv, dx);
           sj[S::NFAR] += 1.0;
         }
-        if (riemann) {
-          // the acoustic Riemann problem along e = (x_j - x_i)/r = -dx/r
+        if (contact) {
+          // the acoustic Riemann problem along e = (x_j - x_i)/r = -dx/r decides the
+          // contact pairs of both interface models (riemann implies contact): t* < 0
           double e[D], ui = 0.0, uj = 0.0;
           for (int k = 0; k < D; ++k) {
             e[k] = -dx[k] / r;
@@ -407,8 +408,8 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
             uj += aj.v[k] * e[k];
           }
           if (lastl) {
-            // each side's normal velocity extrapolated to the pair midpoint with its own
-            // (one-sided) velocity gradient of the last step, limited to the jump
+            // (riemann) each side's normal velocity extrapolated to the pair midpoint with
+            // its own velocity gradient of the last step, limited to the jump
             terms::limited_midpoint_states(
                 ui, uj, terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5),
                 terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5));
@@ -419,33 +420,19 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
               terms::riemann_interface(zi, ui, terms::normal_component<D>(ai.t, e) * sci, aj.Z,
                                        uj, terms::normal_component<D>(aj.t, e) * scj);
           if (star.t < 0.0) {
-            // in contact: v_j -> 2 v* - v_i for i (and v_i -> 2 v* - v_j for j)
+            // in contact: v_j -> 2 v* - v_i for i (and v_i -> 2 v* - v_j for j), with v*
+            // the Riemann velocity (normal part u*, tangential slip) or, for the contact
+            // model, the impedance-weighted v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j)
             pair_contact[pairs] = 1;
             double dvi[D], dvj[D];
-            for (int k = 0; k < D; ++k) {
-              dvi[k] = 2.0 * (star.u - ui) * e[k];
-              dvj[k] = -2.0 * (star.u - uj) * e[k];
+            if (riemann) {
+              for (int k = 0; k < D; ++k) {
+                dvi[k] = 2.0 * (star.u - ui) * e[k];
+                dvj[k] = -2.0 * (star.u - uj) * e[k];
+              }
+            } else {
+              terms::contact_mirror_increments<D>(zi, aj.Z, dv, dvi, dvj);
             }
-            terms::add_gradient<D>(si + S::GCON, si + S::ACON, wi, dvi, dx);
-            if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
-          }
-        } else if (contact) {
-          // admitted as the riemann interface admits a pair: in compression, t* < 0
-          double e[D], ui = 0.0, uj = 0.0;
-          for (int k = 0; k < D; ++k) {
-            e[k] = -dx[k] / r;
-            ui += vi[k] * e[k];
-            uj += aj.v[k] * e[k];
-          }
-          const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
-          const double scj = volume_form ? 1.0 : aj.rho * aj.rho;
-          if (terms::riemann_interface(zi, ui, terms::normal_component<D>(ai.t, e) * sci, aj.Z, uj,
-                                       terms::normal_component<D>(aj.t, e) * scj).t < 0.0) {
-            // the neighbour's velocity mirrored about the contact velocity
-            // v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j): (2 v* - v_i) - v_i = 2 Z_j/(Z_i+Z_j) (v_j - v_i)
-            pair_contact[pairs] = 1;
-            double dvi[D], dvj[D];
-            terms::contact_mirror_increments<D>(zi, aj.Z, dv, dvi, dvj);
             terms::add_gradient<D>(si + S::GCON, si + S::ACON, wi, dvi, dx);
             if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
           }
