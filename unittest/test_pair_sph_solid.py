@@ -500,6 +500,10 @@ GOOD_PAIR = "pair_style sph/solid\npair_coeff 1 1 rho0 7850 h 0.0012 eos linear 
     ("pair_style sph/solid viscosity_reconstruction yes\n"
      "pair_coeff * * rho0 1 h 0.0012 eos linear 1\nfix i all sph/solid\nrun 0\n",
      ["Pair sph/solid", "viscosity_reconstruction yes needs a viscosity"]),
+    ("pair_style sph/solid viscosity_switch cullen\n",
+     ["Pair sph/solid", "viscosity_switch 'cullen' unknown", "none or balsara or compression"]),
+    ("pair_style sph/solid viscosity_switch balsara -1e-4\n",
+     ["Pair sph/solid", "viscosity_switch balsara eps must be > 0, got -1e-4"]),
     ("pair_style sph/solid hourglass -1\n", ["Pair sph/solid", "hourglass needs a coefficient >= 0, got -1"]),
     ("pair_style sph/solid stress_diffusion -0.1\n",
      ["Pair sph/solid", "stress_diffusion needs a coefficient >= 0, got -0.1"]),
@@ -792,7 +796,8 @@ def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck)
 @pytest.mark.parametrize("scheme,pairx", [("dsph", "hourglass 0.5"), ("dsph_contact", "hourglass 0.5"),
                                           ("dsph", "density interface_summation"),
                                           ("dsph", "viscosity 0.6 0.6 0.1 viscosity_reconstruction yes"),
-                                          ("dsph", "stress_diffusion 0.1")])
+                                          ("dsph", "stress_diffusion 0.1"),
+                                          ("dsph", "viscosity_switch balsara")])
 def test_hourglass_and_interface_summation_same_on_more_ranks_newton_off_and_threads(run_deck, scheme, pairx):
     """The hourglass term needs each neighbour's L (forward communication, with B for the
     default's corrected force, alone for the contact interface), the interface summation
@@ -861,3 +866,57 @@ def test_interface_summation_keeps_each_side_its_own_density(run_deck):
         assert np.allclose(a["c_rho"][far], b["c_rho"][far], rtol=1e-13)
         smeared = np.max(np.abs(b["c_rho"][m] / rho0 - 1.0))
         assert smeared > 0.1, (t, smeared)
+
+
+# a free elastic block in simple shear, v = (gamma y, 0): isochoric, no pressure work, so
+# that what the internal energy takes in the first steps is the viscosity's heat
+SHEAR_BLOCK = """
+units si
+dimension 2
+boundary s s p
+atom_style sph
+atom_modify map array
+comm_modify vel yes
+lattice sq 1.0e-3 origin 0.5 0.5 0.0
+region box block 0 30 0 12 -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+mass 1 $(7850*1.0e-6)
+set type 1 sph/rho 7850
+pair_style sph/solid energy yes viscosity 1.0 1.0 0.1 {keywords}
+pair_coeff 1 1 rho0 7850 h 1.2e-3 eos linear 4600 strength elastic 80e9
+variable vx atom 200.0*(y-6.0e-3)
+velocity all set v_vx 0 0
+fix integrate all sph/solid
+compute cons all sph/solid/conservation
+timestep 1.0e-8
+thermo_style custom step c_cons[4] c_cons[5] c_cons[6]
+thermo_modify format float %.15g
+run 20
+print "SHEAR K $(c_cons[4]:%.15g) U $(c_cons[5]:%.15g) E $(c_cons[6]:%.15g)"
+"""
+
+
+def _shear_energy(run_deck, keywords: str) -> tuple[float, float, float]:
+    proc = run_deck(SHEAR_BLOCK.format(keywords=keywords), name=f"in.shear{len(keywords)}", timeout=120)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    line = [x for x in proc.stdout.splitlines() if x.startswith("SHEAR ")][-1].split()
+    return float(line[2]), float(line[4]), float(line[6])
+
+
+def test_viscosity_switches_spare_simple_shear(run_deck):
+    """In simple shear (isochoric, rotational) Monaghan's constant-alpha viscosity acts on
+    every approaching pair and heats the block; the compression and Balsara switches
+    (L exact for a linear field with the corrected estimate: div v = 0) leave it out. The
+    elastic shear work is the same in all three, so U differs by the viscous heat alone,
+    and K + U is kept to round-off in all three."""
+    k0 = 0.5 * 7850 * 1.0e-6 * sum((200.0 * ((j + 0.5) * 1e-3 - 6e-3)) ** 2 for j in range(12)) * 30
+    _, u_none, e_none = _shear_energy(run_deck, "")
+    _, u_comp, e_comp = _shear_energy(run_deck, "viscosity_switch compression")
+    _, u_bals, e_bals = _shear_energy(run_deck, "viscosity_switch balsara")
+    for e in (e_none, e_comp, e_bals):
+        assert abs(e - k0) < 1e-10 * k0, (e, k0)
+    heat = u_none - u_comp
+    assert heat > 1e-6 * k0, (u_none, u_comp, k0)    # the constant alpha heats the shear
+    # the switches differ from each other by far less than the heat they leave out
+    assert abs(u_bals - u_comp) < 1e-3 * heat, (u_bals, u_comp, heat)

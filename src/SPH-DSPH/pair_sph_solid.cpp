@@ -64,7 +64,8 @@ PairSPHSolid::PairSPHSolid(LAMMPS *lmp) :
   one_coeff = 0;
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;
-  comm_forward = 15;    // rho, or B (6, corrected stress force) and L (9, hourglass, limited viscosity)
+  comm_forward = 16;    // rho, or B (6, corrected stress force), L (9, hourglass, limited
+                        // viscosity) and the viscosity switch (1)
   comm_reverse = S_MAXCOLS;
 }
 
@@ -83,6 +84,7 @@ PairSPHSolid::~PairSPHSolid()
   memory->destroy(a.imass);
   memory->destroy(a.weight);
   memory->destroy(a.tensor);
+  memory->destroy(a.vswitch);
   memory->destroy(a.rstress);
   memory->destroy(a.bmat);
   memory->destroy(a.signal);
@@ -173,6 +175,16 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else if (key == "viscosity_reconstruction") {
       o.viscosity_reconstruction = yesno() == 1;
       iarg += 2;
+    } else if (key == "viscosity_switch") {
+      o.viscosity_switch = pick({"none", "balsara", "compression"});
+      iarg += 2;
+      if (o.viscosity_switch > 0 && iarg < narg && utils::is_double(arg[iarg])) {
+        o.switch_eps = number(0);
+        if (!(o.switch_eps > 0.0))
+          error->all(FLERR, "{}: viscosity_switch {} eps must be > 0, got {}", STYLE,
+                     arg[iarg - 1], arg[iarg]);
+        iarg += 1;
+      }
     } else if (key == "hourglass") {
       need(2, "a coefficient alpha_hg >= 0");
       o.hourglass = number(1);
@@ -258,7 +270,7 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
-                 "hourglass, stress_diffusion, interface, "
+                 "viscosity_switch, hourglass, stress_diffusion, interface, "
                  "contact_velocity, interface_tension, interface_strain, artificial_stress, momentum, "
                  "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
                  STYLE, key);
@@ -471,8 +483,12 @@ void PairSPHSolid::make_plan()
   // no strength, no artificial stress, an SPH (or summation) density and the SPH
   // energy form: nothing needs the velocity gradient, every term is a pair sum
   p.fused_fluid = !p.strength && !p.astress && !p.correction && !p.failure && !p.ghost_velgrad &&
-      !p.stress_diffusion &&
+      !p.stress_diffusion && !(p.viscosity && o.viscosity_switch > 0) &&
       (p.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
+  // the viscosity switch reads the velocity gradient (a fluid asking for one leaves the
+  // fused pass above)
+  p.vswitch = p.viscosity ? o.viscosity_switch : 0;
+  p.switch_eps = o.switch_eps > 0.0 ? o.switch_eps : p.vswitch == 1 ? 1.0e-4 : 1.0e-6;
   const bool dens = p.continuity;
   const bool estimate_energy = p.energy;
   p.need_cspm = o.strain == EST_CSPM || (dens && o.density == EST_CSPM) ||
@@ -566,6 +582,7 @@ void PairSPHSolid::grow_peratom()
   memory->grow(a.volume, n, "sph/solid:volume");
   memory->grow(a.impedance, n, "sph/solid:impedance");
   memory->grow(a.tensor, n, 6, "sph/solid:tensor");
+  memory->grow(a.vswitch, n, "sph/solid:vswitch");
 }
 
 /* ---------------------------------------------------------------------- */
@@ -633,11 +650,12 @@ void PairSPHSolid::compute(int eflag, int vflag)
       if (plan_.yields) check_yield_surface();
       run_pass(&PairSPHSolid::repack_solid_atoms, nall);
     }
-    if (plan_.correction || plan_.ghost_velgrad) {
+    if (plan_.correction || plan_.ghost_velgrad || (plan_.vswitch > 0)) {
       // the neighbours' B for the corrected stress force, their L for the hourglass term
-      // and the limited viscosity (Plan::ghost_velgrad)
+      // and the limited viscosity (Plan::ghost_velgrad), their viscosity switch
       forward_mode_ = 1;
-      comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.ghost_velgrad ? 9 : 0));
+      comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.ghost_velgrad ? 9 : 0) +
+                                   ((plan_.vswitch > 0) ? 1 : 0));
       forward_mode_ = 0;
     }
     run_pass(momentum_fn_, inum);
@@ -736,6 +754,7 @@ int PairSPHSolid::pack_forward_comm(int n, int *list_, double *buf, int, int *)
         for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
       if (state)
         for (int k = 0; k < 9; ++k) buf[m++] = state[list_[i]][column(VELGRAD) + k];
+      if ((plan_.vswitch > 0)) buf[m++] = atoms_.vswitch[list_[i]];
     }
     return m;
   }
@@ -754,6 +773,7 @@ void PairSPHSolid::unpack_forward_comm(int n, int first, double *buf)
         for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];
       if (state)
         for (int k = 0; k < 9; ++k) state[i][column(VELGRAD) + k] = buf[m++];
+      if ((plan_.vswitch > 0)) atoms_.vswitch[i] = buf[m++];
     }
     return;
   }

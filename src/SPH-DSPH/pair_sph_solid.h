@@ -38,6 +38,8 @@ class PairSPHSolid : public Pair {
     double hourglass = 0.0;    // viscosity on the linear-reconstruction residual, same side
     double stress_diffusion = 0.0;    // diffusion of the stress's reconstruction residual
     bool viscosity_reconstruction = false;    // Pi on the limited reconstructed jump
+    int viscosity_switch = 0;     // 0 none (constant alpha), 1 balsara, 2 compression
+    double switch_eps = -1.0;     // the floor eps c/h of the switch's denominator (-1: default)
     SPHDSPH::InterfaceModel interface = SPHDSPH::InterfaceModel::RIEMANN;
     int contact_velocity = -1, interface_tension = -1;    // -1: as the interface model says
     int momentum_form = -1;    // -1 auto, 0 standard sigma/rho^2, 1 volume (sigma_i + sigma_j)/(rho_i rho_j)
@@ -63,6 +65,9 @@ class PairSPHSolid : public Pair {
     bool energy = false, sph_energy = true;      // integrate e; SPH (pair) energy form
     bool strength = false, yields = false;
     bool viscosity = false, astress = false;
+    int vswitch = 0;                // Pi scaled by a per-atom switch from L: 0 none, 1 balsara,
+                                    // 2 compression (Options::viscosity_switch)
+    double switch_eps = 0.0;
     bool hourglass = false;         // same-side pairs: viscosity on the reconstruction residual
     bool limited_viscosity = false;    // same-side pairs: Pi on the limited reconstructed jump
     bool ghost_velgrad = false;     // the momentum pass reads the neighbours' L (hourglass, limited)
@@ -159,6 +164,7 @@ class PairSPHSolid : public Pair {
     double **rstress = nullptr;           // artificial stress R (weighted like tensor)
     double **bmat = nullptr;              // B = A^-1 of the estimate the forces use (6-vector)
     double *signal = nullptr;             // lambda_max(B) x the diffusion factor (signal_scale)
+    double *vswitch = nullptr;            // the viscosity switch's factor, from L (owned; ghosts by comm)
   } atoms_;
 
   // the pairs within the cutoff, found by the gradient pass and reused by the

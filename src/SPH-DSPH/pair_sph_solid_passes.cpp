@@ -680,6 +680,11 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q < 3; ++q) Ls[3 * p + q] = L[strain_l][p][q] + ediff[p][q];
     state[i][column(FLAG)] = flag;
+    if (pl.vswitch) {
+      const double *lv = &L[strain_l][0][0], ci = atoms_.c[i], hi = materials_[atom->type[i]].h;
+      atoms_.vswitch[i] = pl.vswitch == 1 ? terms::balsara_factor<D>(lv, ci, hi, pl.switch_eps)
+                                          : terms::compression_factor<D>(lv, ci, hi, pl.switch_eps);
+    }
 
     // continuity: drho/dt = -rho tr(L) (CSPM/DSPH) or the SPH sum
     if (pl.continuity) {
@@ -758,6 +763,8 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
   const bool hg = pl.hourglass, limited = pl.limited_viscosity;
   const double alpha_hg = opt_.hourglass;
   double **state = pl.ghost_velgrad ? fix_->state() : nullptr;
+  const bool vsw = pl.vswitch > 0;
+  const double *vswitch = atoms_.vswitch;
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
@@ -829,8 +836,9 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
           ? terms::limited_approach_velocity<D>(vr, state[i] + column(VELGRAD),
                                                 state[j] + column(VELGRAD), dx)
           : vr;
-      const double visc = av ? terms::monaghan_pi(vr_av, rsq, hrow[jtype], eta2, alpha, beta,
-                                                  0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
+      const double fsw = vsw ? 0.5 * (vswitch[i] + vswitch[j]) : 1.0;
+      const double visc = av ? fsw * terms::monaghan_pi(vr_av, rsq, hrow[jtype], eta2, alpha, beta,
+                                                        0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
                              : 0.0;
       // the hourglass viscosity: same-side pairs, on what a linear field does not explain
       const double vhg = (hg && same_side)

@@ -155,6 +155,56 @@ inline double monaghan_pi(double vr, double rsq, double h, double eta2, double a
   return h * vm * (beta * h * vm - alpha * cbar * q) / (q * q * rhobar);
 }
 
+// Balsara's switch (Balsara 1995), the fraction of the flow at an atom that is compression:
+//   f = |div v| / (|div v| + |curl v| + eps c / h)     in [0, 1)
+// from the velocity gradient L^{ab} = dv^a/dx^b (row-major 3x3, D components used),
+// div v = tr L, curl v = (L_zy - L_yz, L_xz - L_zx, L_yx - L_xy).  Monaghan's Pi_ij is
+// scaled by (f_i + f_j)/2: ~1 in a compression front, ~0 in shear and in isochoric
+// (plastic) flow, where the constant-alpha form acts as a shear viscosity; eps c/h keeps
+// it 0 in a flow at rest.
+template <int D> inline double balsara_factor(const double *l, double c, double h, double eps)
+{
+  double div = 0.0;
+  for (int k = 0; k < D; ++k) div += l[4 * k];
+  double curl2 = 0.0;
+  if (D >= 2) {
+    const double wz = l[3] - l[1];
+    curl2 += wz * wz;
+  }
+  if (D == 3) {
+    const double wx = l[7] - l[5], wy = l[2] - l[6];
+    curl2 += wx * wx + wy * wy;
+  }
+  const double adiv = std::fabs(div);
+  return adiv / (adiv + std::sqrt(curl2) + eps * c / h);
+}
+
+// The compression switch, the fraction of the deformation at an atom that is a
+// uniaxial-or-stronger compression:
+//   f = min(1, |div v| / max(k_D |L - (div v / D) I|, eps c / h)),   k_D = sqrt(D / (D - 1))
+// with |.| the Frobenius norm of the traceless part of L (shear strain rate and spin).
+// f = 1 in uniaxial strain (a plane shock or wave front: |L - div/D I| = |div| / k_D) and
+// in any stronger compression, 0 in isochoric flow (plastic flow, shear, rotation) and at
+// rest; in 1D f = 1 wherever div v != 0.  Unlike Balsara's |div|/(|div| + |curl|), it is
+// also 0 in an irrotational isochoric flow (a straining flow, the mushrooming of an impact
+// face), where Pi acts as a shear viscosity.
+template <int D> inline double compression_factor(const double *l, double c, double h, double eps)
+{
+  double div = 0.0;
+  for (int k = 0; k < D; ++k) div += l[4 * k];
+  if (D == 1) return div != 0.0 ? 1.0 : 0.0;
+  double dev2 = 0.0;
+  for (int p = 0; p < D; ++p)
+    for (int q = 0; q < D; ++q) {
+      const double d = l[3 * p + q] - (p == q ? div / D : 0.0);
+      dev2 += d * d;
+    }
+  const double kd = std::sqrt((double) D / (D - 1));
+  const double adiv = std::fabs(div);
+  const double den = std::max(kd * std::sqrt(dev2), eps * c / h);
+  return adiv >= den ? 1.0 : adiv / den;
+}
+
 // a . L b for a velocity gradient L^{ab} = dv^a/dx^b stored row-major 3x3
 template <int D> inline double bilinear(const double *l, const double *a, const double *b)
 {

@@ -655,6 +655,44 @@ static void test_pair_terms()
     check(close(hourglass_pi(-2.0, rsq, h, eta2, 0.4, 10.0, 4.0), monaghan_pi(-2.0, rsq, h, eta2, 0.4, 0.0, 10.0, 4.0), 1e-14),
           "hourglass_pi with L = 0 on an approaching pair is Monaghan's linear term");
   }
+  // the viscosity switches: the compression switch is 1 in uniaxial strain (any
+  // dimension, either sign) and in a dilatation, 0 in isochoric flow (simple shear, a
+  // straining flow, a rigid rotation) and at rest; Balsara's is 0 in a shear or a
+  // rotation but ~1 in an irrotational straining flow with a small compression
+  {
+    const double c = 4000.0, h = 1e-3, eps = 1e-6;
+    double uni[9] = {}, dil[9] = {}, shear[9] = {}, strain[9] = {}, rot[9] = {}, rest[9] = {};
+    uni[0] = -300.0;                                        // v_x = -300 x
+    for (int k = 0; k < 3; ++k) dil[4 * k] = 50.0;          // v = 50 x
+    shear[1] = 200.0;                                       // v_x = 200 y
+    strain[0] = -100.0, strain[4] = 100.0;                  // v = (-100 x, 100 y)
+    rot[1] = -70.0, rot[3] = 70.0;                          // rigid rotation about z
+    check(close(compression_factor<2>(uni, c, h, eps), 1.0, 1e-12) &&
+              close(compression_factor<3>(uni, c, h, eps), 1.0, 1e-12),
+          "compression switch: 1 in uniaxial strain, 2D and 3D");
+    uni[0] = 300.0;
+    check(close(compression_factor<3>(uni, c, h, eps), 1.0, 1e-12),
+          "compression switch: 1 in uniaxial extension (Pi acts only on approaching pairs)");
+    check(compression_factor<3>(dil, c, h, eps) == 1.0 && compression_factor<1>(uni, c, h, eps) == 1.0,
+          "compression switch: 1 in a dilatation, and in 1D wherever div v != 0");
+    check(compression_factor<2>(shear, c, h, eps) == 0.0 && compression_factor<3>(strain, c, h, eps) == 0.0 &&
+              compression_factor<3>(rot, c, h, eps) == 0.0 && compression_factor<3>(rest, c, h, eps) == 0.0,
+          "compression switch: 0 in simple shear, a straining flow, a rotation and at rest");
+    // half the compression of uniaxial strain on top of a shear of the same size
+    double mixed[9] = {};
+    mixed[0] = -100.0, mixed[1] = 100.0;
+    const double dev = std::sqrt(2.0 * 50.0 * 50.0 + 100.0 * 100.0);    // |L - div/2 I|, 2D
+    check(close(compression_factor<2>(mixed, c, h, eps), 100.0 / (std::sqrt(2.0) * dev), 1e-12),
+          "compression switch hand value, compression plus shear");
+    check(balsara_factor<2>(shear, c, h, 1e-4) == 0.0 && balsara_factor<3>(rot, c, h, 1e-4) == 0.0,
+          "balsara: 0 in a shear and a rotation");
+    check(close(balsara_factor<3>(uni, c, h, 1e-4), 300.0 / (300.0 + 1e-4 * c / h), 1e-12),
+          "balsara hand value: |div| / (|div| + |curl| + eps c / h)");
+    double strain_c[9] = {};
+    strain_c[0] = -110.0, strain_c[4] = 100.0;    // a straining flow with a small compression
+    check(balsara_factor<2>(strain_c, c, h, 1e-8) > 0.9 && compression_factor<2>(strain_c, c, h, 1e-8) < 0.1,
+          "an irrotational straining flow: balsara ~1, the compression switch ~0");
+  }
   // stress diffusion: the residual R = lap - grad . xr of a linear stress field is 0 on a
   // one-sided (truncated) support; an odd-even pattern gives the whole jump; the strain
   // rate of a stress rate gives that stress rate back through lambda tr(e) I + 2 G e
