@@ -24,7 +24,7 @@ import pathlib
 import re
 import shutil
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 from . import schemes, taylor_profile, timestep
 from .dumps import read_dump
@@ -88,6 +88,9 @@ class TaylorRun:
     error: str = ""
     cfl: float | None = None
     profile_error: float = math.nan    # area between computed and measured r(z) / measured area
+    # at the end, fractions of the initial kinetic energy (TAYLOR_ENERGY): plastic, elastic,
+    # heat (the rest of U: viscous heat and other dissipation), wall, friction, kinetic
+    energy: dict[str, float] = field(default_factory=dict)
 
     def length_error(self, case: Case) -> float:
         """Signed relative error of L_f against the experiment (nan without one)."""
@@ -104,8 +107,10 @@ def _rel(value: float, ref: float | None) -> float:
 
 
 def spacing(n: int) -> float:
-    """Particle spacing (m) for n particles across the diameter."""
-    return D0_MM * 1e-3 / n
+    """Particle spacing (m) for about n particles across the diameter, such that L0/dx is
+    a whole number (the lattice's layers span L0; the deck scales the mass to the rod's):
+    L0 / round(n L0 / D0), D0/dx = n exactly for n a multiple of 3."""
+    return L0_MM * 1e-3 / round(n * L0_MM / D0_MM)
 
 
 def deck_for(scheme: str) -> pathlib.Path:
@@ -122,11 +127,12 @@ def deck_variables(case: Case, scheme: str, n: int, cfl: float | None = None) ->
 
 
 _FINAL = re.compile(r"^TAYLOR_FINAL (.*)$", re.M)
+_ENERGY = re.compile(r"^TAYLOR_ENERGY (.*)$", re.M)
 
 
-def parse_final(text: str) -> dict[str, float]:
-    """The key/value pairs of the deck's TAYLOR_FINAL line ({} if absent)."""
-    found = _FINAL.findall(text)
+def parse_final(text: str, pattern: re.Pattern[str] = _FINAL) -> dict[str, float]:
+    """The key/value pairs of the deck's TAYLOR_FINAL (or another pattern's) line ({} if absent)."""
+    found = pattern.findall(text)
     if not found:
         return {}
     tokens = found[-1].split()
@@ -150,6 +156,7 @@ def run_case(case: Case, scheme: str, n: int, workdir: pathlib.Path, timeout: fl
     out.diameter = values["diam"] * 1e3
     out.t_final_us = values["time"] * 1e6
     out.energy_balance = values["ebal"]
+    out.energy = parse_final(run.text, _ENERGY)
     out.completed = all(math.isfinite(v) for v in (out.length, out.diameter))
     if not out.completed:
         out.error = "non-finite length or diameter"
