@@ -8,10 +8,13 @@ STAMP_INSTALL := $(VENV)/.stamp-install
 SOURCES := $(wildcard src/SPH-DSPH/*.h src/SPH-DSPH/*.cpp python/lammps_dsph/*.py) \
            CMakeLists.txt setup.py pyproject.toml
 PYTEST_ARGS ?=
-# pytest-xdist workers: both cores of the 2-core machines
+# pytest-xdist workers: both cores of the 2-core machines; loadgroup keeps the tests of
+# an xdist group on one worker (the MPI tests, one at a time; the quick report's tests,
+# which read one report)
 PYTEST_WORKERS ?= 2
+PYTEST := -m pytest -q -n $(PYTEST_WORKERS) --dist loadgroup
 
-.PHONY: all venv install run lint test test-intree report bench clean distclean
+.PHONY: all venv install run lint test test-quick test-intree report bench clean distclean
 
 all: install
 
@@ -39,11 +42,16 @@ run: install
 
 # the Python package: ruff (lint) and mypy --strict (types), configured in pyproject.toml
 lint: venv
-	$(VENV)/bin/ruff check python bench
+	$(VENV)/bin/ruff check python/lammps_dsph bench
 	$(VENV)/bin/mypy
 
+# every test: the C++ styles (unittest/) and the verification jobs (python/tests/)
 test: install lint
-	$(PY) -m pytest -q -n $(PYTEST_WORKERS) $(PYTEST_ARGS)
+	$(PY) $(PYTEST) $(PYTEST_ARGS)
+
+# the inner loop: the tests not marked slow (unit tests, YAML regression, short physics)
+test-quick: install
+	$(PY) $(PYTEST) -m quick $(PYTEST_ARGS)
 
 report: install
 	$(PY) -m lammps_dsph report $(if $(QUICK),--quick,) $(if $(DT_SERIES),--dt-series,)
@@ -73,7 +81,7 @@ test-intree:
 	  DSPH_MPIEXEC="mpirun --allow-run-as-root --oversubscribe" \
 	  DSPH_PLUGIN_DIR=$(CURDIR)/build/no-plugins \
 	  DSPH_TEST_PLUGIN=$$($(INTREE_VENV)/bin/python -c "import lammps_dsph, os; print(os.path.join(os.path.dirname(lammps_dsph.__file__), 'plugin', 'dsphplugin.so'))") \
-	  $(INTREE_VENV)/bin/python -m pytest -q -n $(PYTEST_WORKERS) --ignore=unittest/test_yaml_regression.py $(PYTEST_ARGS)
+	  $(INTREE_VENV)/bin/python $(PYTEST) --ignore=unittest/test_yaml_regression.py $(PYTEST_ARGS)
 
 clean:
 	rm -rf build *.egg-info python/*.egg-info $(STAMP_INSTALL)

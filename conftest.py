@@ -1,4 +1,11 @@
-"""Shared helpers for the SPH-DSPH test suite."""
+"""Shared helpers and the test tiers of the SPH-DSPH test suite: unittest/ (the C++
+styles) and python/tests/ (the verification jobs of lammps_dsph).
+
+Tiers (markers registered in pyproject.toml): ``slow`` marks the long physics runs and
+the quick report; every other test is ``quick`` (``make test-quick``: unit tests, YAML
+regression, short physics).  ``mpi`` marks a test that runs LAMMPS on more than one rank;
+under pytest-xdist (``--dist loadgroup``) those run on one worker, one at a time, so that
+two MPI jobs never share the two cores with each other."""
 
 from __future__ import annotations
 
@@ -13,7 +20,7 @@ from lammps_dsph.dumps import read_dump  # noqa: F401 (used by the tests)
 from lammps_dsph.runs import with_table
 from lammps_dsph.session import run_lmp
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.abspath(__file__))
 EXAMPLES = os.path.join(ROOT, "examples")
 
 
@@ -38,6 +45,14 @@ class DeckRunner:
 
     def path(self, name: str) -> str:
         return os.path.join(self.workdir, name)
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if item.get_closest_marker("slow") is None:
+            item.add_marker(pytest.mark.quick)
+        if item.get_closest_marker("mpi") is not None:
+            item.add_marker(pytest.mark.xdist_group("mpi"))
 
 
 @pytest.fixture
