@@ -14,7 +14,11 @@ from __future__ import annotations
 
 import math
 
-from lammps_dsph.taylor import CASES, Case, TaylorRun, parse_final, run_case, table
+import pytest
+
+from lammps_dsph.session import run_lmp
+from lammps_dsph.taylor import (CASES, D0_MM, L0_MM, Case, TaylorRun, example_dir, parse_final, run_case, spacing,
+                                table)
 
 
 def test_coarse_copper_190_dsph(tmp_path):
@@ -58,3 +62,24 @@ def test_parse_final_line():
     assert math.isclose(values["length"], 0.0193)
     assert parse_final("no result") == {}
     assert TaylorRun("cu-190", "dsph", 6, 1.27, length=17.831).length_error(CASES["cu-190"]) > 0.09
+
+
+@pytest.mark.parametrize("n", [8, 10, 12, 16, 24, 32])
+def test_deck_builds_the_nominal_rod(n, tmp_path):
+    """The deck's rod at about n particles across: the lattice's layers span L0 (L0/dx
+    whole, the spacing the job picks) and the mass is the rod's rho0 pi R^2 L0, whatever
+    the lattice's cross-section (the former deck: L0 25.72 / 25.15 / 25.40 / 25.24 mm at
+    n = 8 / 10 / 12 / 16 and the mass off by up to 5 %)."""
+    dx = spacing(n)
+    assert abs(L0_MM / (dx * 1e3) - round(L0_MM / (dx * 1e3))) < 1e-9
+    assert abs(D0_MM / (dx * 1e3) - n) < 0.1 * n
+    proc = run_lmp(str(example_dir() / "in.taylor-bar"), variables={"setup_only": 1, "dx": f"{dx:.12g}"},
+                   cwd=str(tmp_path), timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    line = [x for x in proc.stdout.splitlines() if x.startswith("TAYLOR_SETUP")][-1].split()
+    got = dict(zip(line[1::2], map(float, line[2::2])))
+    length, mass = got["length"], got["mass"]
+    nominal_mass = 8960.0 * math.pi * (D0_MM * 0.5e-3) ** 2 * L0_MM * 1e-3
+    assert abs(length - L0_MM * 1e-3) < 1e-9, length
+    assert abs(mass - nominal_mass) < 1e-9 * nominal_mass, (mass, nominal_mass)
+    assert "WARNING" not in proc.stdout
