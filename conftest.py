@@ -3,12 +3,14 @@ styles) and python/tests/ (the verification jobs of lammps_dsph).
 
 Tiers (markers registered in pyproject.toml): ``slow`` marks the long physics runs and
 the quick report; every other test is ``quick`` (``make test-quick``: unit tests, YAML
-regression, short physics).  ``mpi`` marks a test that runs LAMMPS on more than one rank;
+regression, short physics).  ``mpi`` marks a test that runs LAMMPS on more than one rank (added here to a test
+parametrized with ``nprocs`` > 1);
 under pytest-xdist (``--dist loadgroup``) those run on one worker, one at a time, so that
 two MPI jobs never share the two cores with each other."""
 
 from __future__ import annotations
 
+import inspect
 import os
 import subprocess
 from typing import Dict, Optional
@@ -21,6 +23,35 @@ from lammps_dsph.runs import with_table
 from lammps_dsph.session import run_lmp
 
 ROOT = os.path.dirname(os.path.abspath(__file__))
+
+
+def _lammps_binary_directly() -> None:
+    """Run the wheel's LAMMPS binary itself, not the venv's ``lmp`` (a Python wrapper that
+    finds libmpi and the ``lammps.plugins`` entry points, then starts the binary: about
+    half a second per run, and per rank under mpiexec, over the many short runs of the
+    suite).  The wrapper's environment is set here once, as it would set it: libmpi of the
+    mpich wheel on LD_LIBRARY_PATH and the entry points' plugin folders on
+    LAMMPS_PLUGIN_PATH.  A run that sets DSPH_LMP (make test-intree) keeps its LAMMPS;
+    test_compute_sph_interp.py runs the wrapper itself."""
+    if os.environ.get("DSPH_LMP"):
+        return
+    from importlib import metadata
+
+    import lammps
+
+    from lammps_dsph.session import mpi_library_dir
+
+    binary = os.path.join(os.path.dirname(lammps.__file__), "lmp")
+    if not os.access(binary, os.X_OK):
+        return
+    plugins = [ep.load()() for ep in metadata.entry_points(group="lammps.plugins")]
+    mpi = mpi_library_dir()
+    for key, values in (("LD_LIBRARY_PATH", [mpi] if mpi else []), ("LAMMPS_PLUGIN_PATH", plugins)):
+        os.environ[key] = ":".join([*values, *filter(None, [os.environ.get(key)])])
+    os.environ["DSPH_LMP"] = binary
+
+
+_lammps_binary_directly()
 EXAMPLES = os.path.join(ROOT, "examples")
 
 
@@ -51,8 +82,35 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.get_closest_marker("slow") is None:
             item.add_marker(pytest.mark.quick)
+        params = getattr(item, "callspec", None)
+        if params is not None and int(params.params.get("nprocs", 1)) > 1:
+            item.add_marker(pytest.mark.mpi)
         if item.get_closest_marker("mpi") is not None:
             item.add_marker(pytest.mark.xdist_group("mpi"))
+
+
+class Once:
+    """One run per distinct call: ``once(fn, *args, **kwargs)`` returns the result of the
+    first call of fn with the same arguments (defaults bound; a ``workdir`` argument does
+    not count) in this process.  The tests that share a run are put in one xdist group, so
+    that the run is made once in the whole session."""
+
+    def __init__(self) -> None:
+        self.results: Dict[tuple, object] = {}
+
+    def __call__(self, fn, *args, **kwargs):
+        bound = inspect.signature(fn).bind(*args, **kwargs)
+        bound.apply_defaults()
+        key = (fn.__module__, fn.__qualname__,
+               repr(sorted((k, v) for k, v in bound.arguments.items() if k != "workdir")))
+        if key not in self.results:
+            self.results[key] = fn(*args, **kwargs)
+        return self.results[key]
+
+
+@pytest.fixture(scope="session")
+def once() -> Once:
+    return Once()
 
 
 @pytest.fixture

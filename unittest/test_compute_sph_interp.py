@@ -15,12 +15,14 @@ def paper_sweep():
     return ft.paper_sweep(example("function-tests", "in.function-tests"), xs, ys).value()
 
 
+@pytest.mark.xdist_group("sweep")    # the sweep made once
 def test_paper_dsph_exact_for_every_displacement(paper_sweep):
     # Sections 2-3: DSPH error at particle 10 is zero for every (x, y)
     assert np.max(np.abs(paper_sweep.value_error["dsph"])) <= 1e-10 * 100.0
     assert np.max(np.abs(paper_sweep.deriv_error["dsph"])) <= 1e-10 * 10.0
 
 
+@pytest.mark.xdist_group("sweep")    # the sweep made once
 def test_paper_sph_and_cspm_errors_of_order_100(paper_sweep):
     # the paper reports SPH/CSPM errors "of order 10-100" at particle 10
     errs = paper_sweep.max_errors()
@@ -58,6 +60,7 @@ def test_analogue_dsph_exact(dim, shape):
     assert r.dsph_gradient_fallbacks < r.natoms // 10
 
 
+@pytest.mark.mpi
 def test_same_numbers_on_1_and_2_ranks(run_deck):
     deck = open(example("function-tests", "in.function-tests-nd")).read()
     out = {}
@@ -122,6 +125,27 @@ def test_bad_input_gives_clear_error(run_deck, line, fragments, nprocs):
 def test_wrong_atom_style(run_deck):
     proc = run_deck(BASE.format(style="atomic") + "compute c all sph/interp v_f h 1\n", timeout=60)
     assert_lammps_error(proc, "sph/interp", "atom_style sph")
+
+
+def test_the_venv_lmp_finds_the_styles_through_the_entry_point(run_deck):
+    """The venv's lmp (the wheel's wrapper, which the other tests bypass: conftest.py)
+    loads the plugin from the lammps.plugins entry point, with no plugin load."""
+    import os
+    import subprocess
+
+    from lammps_dsph.session import child_env, venv_bin
+
+    if os.environ.get("DSPH_TEST_PLUGIN"):
+        pytest.skip("another LAMMPS (make test-intree): its lmp has no entry points")
+    path = run_deck.path("in.auto")
+    with open(path, "w") as fh:
+        fh.write(BASE.format(style="sph") + "set group all sph/rho 1.0\ncompute c all sph/interp v_f h 1.0\n"
+                 "thermo_style custom step c_c\nrun 0\n")
+    env = {k: v for k, v in child_env().items() if k not in ("LAMMPS_PLUGIN_PATH", "DSPH_LMP")}
+    proc = subprocess.run([venv_bin("lmp"), "-in", path, "-log", "none"], capture_output=True, text=True,
+                          env=env, cwd=run_deck.workdir, timeout=60)
+    # compute sph/interp is the plugin's: without it LAMMPS stops at an unknown style
+    assert proc.returncode == 0 and "ERROR" not in proc.stdout, proc.stdout[-2000:] + proc.stderr[-2000:]
 
 
 def test_plugin_load_command_works_without_auto_load(run_deck):

@@ -113,6 +113,7 @@ def _taylor_balance(run_deck, cfl: str) -> float:
     return float(line.split(" ebal ")[1].split()[0])
 
 
+@pytest.mark.slow
 def test_taylor_bar_energy_balance_with_friction(run_deck):
     """The Taylor bar on the friction anvil (copper, 190 m/s, D0/dx = 5): K + sum m e +
     the wall's spring energy + the friction work, against K0, once the rod is at rest.

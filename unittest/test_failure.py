@@ -33,6 +33,7 @@ from lammps_dsph.spall import measure_run
 
 # ---------------------------------------------------------------- spall
 
+@pytest.mark.slow
 def test_spall_plane_of_the_symmetric_plate_impact(tmp_path):
     """Flyer d onto target 2d: the tension first reaches the limit at the target's
     midplane (x = d) at t = 3 d/c_L; the same at half the time step.  The smeared
@@ -49,13 +50,16 @@ def test_spall_plane_of_the_symmetric_plate_impact(tmp_path):
     assert abs(r2["x_first_failure"] - r["x_first_failure"]) < 1.5 / 80
 
 
-def test_spall_pullback_gives_the_limit_back(tmp_path):
+# the runs two tests read are made once (conftest.once), by tests of one xdist group
+@pytest.mark.slow
+@pytest.mark.xdist_group("spall")
+def test_spall_pullback_gives_the_limit_back(tmp_path, once):
     """Ramp flyer (a linear tail): sigma_s = rho0 c_L du / 2 against the input limit,
     independent of the time step; the spall plane at d sigma_s/(2 sigma_peak).  The
     pull-back converges from below as the front sharpens (0.74 / 0.81 / 0.87 of
     the limit at n = 40 / 80 / 160), so the tolerance is for n = 160 and the error
     must fall from n = 40."""
-    coarse = measure_run(40, 0.15, profile="ramp", workdir=str(tmp_path))
+    coarse = once(measure_run, 40, 0.15, profile="ramp", workdir=str(tmp_path))
     a = measure_run(160, 0.3, profile="ramp", workdir=str(tmp_path))
     err = abs(a["sigma_pullback"] / a["sigma_expected"] - 1.0)
     assert err < 0.2, a
@@ -65,14 +69,16 @@ def test_spall_pullback_gives_the_limit_back(tmp_path):
     assert abs(b["sigma_pullback"] / a["sigma_pullback"] - 1.0) < 0.03, (a, b)
 
 
-def test_spall_pressure_criterion_is_the_longitudinal_limit_times_K_over_M(tmp_path):
+@pytest.mark.slow
+@pytest.mark.xdist_group("spall")
+def test_spall_pressure_criterion_is_the_longitudinal_limit_times_K_over_M(tmp_path, once):
     """In 1D strain (elastic) sigma_xx = (K + 4G/3)/K (-p): a pressure limit
     p_s = sigma_s K/(K + 4G/3) fails where and when the principal limit sigma_s does."""
     K = 68.9e9 / (3 * (1 - 2 * 0.33))
     G = 68.9e9 / (2 * (1 + 0.33))
     p = measure_run(40, 0.15, limit=400e6 * K / (K + 4 * G / 3), criterion="pressure", profile="ramp",
                     workdir=str(tmp_path))
-    s = measure_run(40, 0.15, profile="ramp", workdir=str(tmp_path))
+    s = once(measure_run, 40, 0.15, profile="ramp", workdir=str(tmp_path))
     assert p["sigma_expected"] == pytest.approx(400e6, rel=1e-12)
     assert abs(p["t_first_failure"] - s["t_first_failure"]) < 0.01
     assert abs(p["sigma_pullback"] / s["sigma_pullback"] - 1.0) < 0.02
@@ -80,11 +86,13 @@ def test_spall_pressure_criterion_is_the_longitudinal_limit_times_K_over_M(tmp_p
 
 # ---------------------------------------------------------------- Johnson-Cook
 
-def test_jc_tension_fails_at_the_jc_failure_strain():
+@pytest.mark.slow
+@pytest.mark.xdist_group("mpi")    # with the 2-rank test below, which reads its coarse run
+def test_jc_tension_fails_at_the_jc_failure_strain(once):
     """Uniaxial tension: eps_p at failure against eps_f(1/3) = D1 + D2 exp(D3/3); the
     error (from the extra triaxiality the free surfaces leave at coarse resolution)
     falls with the resolution."""
-    coarse = run_bar(4, 0.3)
+    coarse = once(run_bar, 4, 0.3)
     fine = run_bar(6, 0.3)
     exact = jc_failure_strain(0.1, 0.3, -1.5, 1.0 / 3.0)
     assert coarse["epsf_exact"] == pytest.approx(exact, rel=1e-9)
@@ -97,8 +105,10 @@ def test_jc_tension_fails_at_the_jc_failure_strain():
     assert fine["strain_bar"] > fine["epsp_fail"]
 
 
-def test_jc_tension_time_step_and_ranks():
-    a = run_bar(4, 0.3)
+@pytest.mark.slow
+@pytest.mark.mpi
+def test_jc_tension_time_step_and_ranks(once):
+    a = once(run_bar, 4, 0.3)
     b = run_bar(4, 0.15)
     c = run_bar(4, 0.3, nprocs=2)
     assert abs(b["epsp_fail"] / a["epsp_fail"] - 1.0) < 0.01
@@ -116,6 +126,7 @@ def test_fragment_size_prediction_quadrature_matches_the_closed_form():
     assert r == pytest.approx(4.0 ** (-rod.m / (rod.m + 1.0)), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_brittle_rod_fragments_against_grady(tmp_path):
     """Mean fragment size at two strain rates against the survival-statistics size of
     the model's flaws (measured 1.21-1.22 times it), and the rate exponent m/(m+1)."""

@@ -364,6 +364,7 @@ def _differences(ref, got):
     return dx, dv
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nprocs", [1, 2])
 @pytest.mark.parametrize("config", list(CONT_CONFIGS))
 def test_adaptive_dt_continued_runs_end_where_the_unbroken_run_ends(run_deck, config, nprocs):
@@ -495,6 +496,8 @@ fix dt mobile sph/solid/dt
 """
 
 
+@pytest.mark.slow
+@pytest.mark.mpi
 def test_adaptive_dt_continued_runs_with_every_pair_keyword(run_deck):
     n, m = CONT_N, CONT_M
     cases = []

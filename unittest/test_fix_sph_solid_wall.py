@@ -48,6 +48,7 @@ def _history(stdout: str) -> np.ndarray:
     return np.array([[float(x) for x in r] for r in rows if len(r) == 5 and re.match(r"^\d+$", r[0])])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mu", [0.1, 0.2])
 def test_sliding_block_stops_at_v0_over_mu_g(run_deck, mu):
     proc = run_deck(SLIDE.format(mu=mu), timeout=120)
@@ -68,6 +69,7 @@ def test_sliding_block_stops_at_v0_over_mu_g(run_deck, mu):
     assert abs(h[-1, 3] / (0.5 * 108e-6 * 1.0) - 1.0) < 0.02, h[-1, 3]
 
 
+@pytest.mark.slow
 def test_frictionless_block_slides_on(run_deck):
     proc = run_deck(SLIDE.format(mu=0.0), timeout=120)
     assert proc.returncode == 0, proc.stdout[-2000:]

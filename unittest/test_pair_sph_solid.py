@@ -15,11 +15,18 @@ from lammps_dsph.materials import ALUMINIUM, STEEL, finite_strain_interface, imp
 BARS = example("bars", "in.bars")
 
 
+# the bar runs that several tests read are made once (conftest.once), by the tests of the
+# xdist group "bars" on one worker
+BAR_RUNS = pytest.mark.xdist_group("bars")
+
+
 @pytest.fixture(scope="module")
-def identical_dsph():
-    return run_bars(BARS, 200, target="steel", scheme="dsph")
+def identical_dsph(once):
+    return once(run_bars, BARS, 200, target="steel", scheme="dsph")
 
 
+@pytest.mark.slow
+@BAR_RUNS
 def test_identical_bars_dsph_exact_within_2_percent(identical_dsph):
     r = identical_dsph
     rho_c_v2 = STEEL.rho * STEEL.c_long * 20.0 / 2.0
@@ -34,6 +41,7 @@ def test_identical_bars_dsph_exact_within_2_percent(identical_dsph):
     assert abs(r.target_final - r.v) < 0.02 * r.v, r.summary()
 
 
+@pytest.mark.slow
 def test_trace_density_correction_on_the_bars():
     """density_correction trace is exact for a linear velocity field where A is
     isotropic (a plane interface): the identical-bar answer within 2 % at n = 200,
@@ -53,9 +61,11 @@ def test_identical_bars_sph_sticks():
     assert r.striker_residual > 0.3 * r.v, r.summary()
 
 
+@pytest.mark.slow
+@BAR_RUNS
 @pytest.mark.parametrize("scheme", ["dsph", "sph"])
-def test_bimaterial_bars_within_2_percent(scheme):
-    r = run_bars(BARS, 200, target="aluminium", scheme=scheme, tend=0.3)
+def test_bimaterial_bars_within_2_percent(scheme, once):
+    r = once(run_bars, BARS, 200, target="aluminium", scheme=scheme, tend=0.3)
     assert r.stress_error < 0.02, r.summary()
     assert r.velocity_error < 0.02, r.summary()
 
@@ -77,19 +87,23 @@ def test_finite_strain_answer_linearises_to_the_acoustic_one():
     assert excess[1] / excess[0] == pytest.approx(10.0, rel=0.02)
 
 
-def test_bimaterial_interface_stress_converges_at_first_order():
+@pytest.mark.slow
+@BAR_RUNS
+def test_bimaterial_interface_stress_converges_at_first_order(once):
     """Steel onto aluminium, the default scheme: the interface stress error against the
     exact (finite-strain) answer falls at order >= 0.75 from n = 100 to 200 (measured:
     -7.27e-4, -3.76e-4, -8.86e-5 at n = 100, 200, 400, orders 0.95 and 2.1; the same
     at half the time step, so it is not a time-step error)."""
-    errors = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3) for n in (100, 200)]
+    errors = [once(run_bars, BARS, n, target="aluminium", scheme="dsph", tend=0.3) for n in (100, 200)]
     e100, e200 = (r.interface_stress / r.exact_interface_stress - 1.0 for r in errors)
     assert abs(e200) < 1.2e-3, errors[1].summary()
     assert abs(e200) < 0.6 * abs(e100), (e100, e200)
 
 
+@pytest.mark.slow
+@BAR_RUNS
 @pytest.mark.parametrize("striker, target", [("steel", "aluminium"), ("aluminium", "steel")])
-def test_bimaterial_interface_stress_l1_converges_and_beats_sph(striker, target):
+def test_bimaterial_interface_stress_l1_converges_and_beats_sph(striker, target, once):
     """The zone's column-by-column error (mean |column stress / exact - 1| within L/4 of
     the interface), which no cancellation of signs can flatter: the default converges at
     order >= 1 from n = 100 to 200 and is below plain SPH's at n = 200, heavy onto light
@@ -97,13 +111,15 @@ def test_bimaterial_interface_stress_l1_converges_and_beats_sph(striker, target)
     n = 100, 200, 400, orders 1.28 and 1.41; SPH 4.56e-3, 1.18e-3, 5.50e-4, while SPH's
     signed zone mean crosses zero, +2e-6 at n = 200.  Aluminium onto steel: 2.35e-3,
     8.21e-4, 3.38e-4; SPH 4.97e-3, 1.24e-3, 5.76e-4; the same at half the time step)."""
-    l1 = [run_bars(BARS, n, target=target, striker=striker, scheme="dsph", tend=0.3).interface_stress_l1
+    l1 = [once(run_bars, BARS, n, target=target, striker=striker, scheme="dsph", tend=0.3).interface_stress_l1
           for n in (100, 200)]
-    sph = run_bars(BARS, 200, target=target, striker=striker, scheme="sph", tend=0.3).interface_stress_l1
+    sph = once(run_bars, BARS, 200, target=target, striker=striker, scheme="sph", tend=0.3).interface_stress_l1
     assert np.log2(l1[0] / l1[1]) >= 1.0, l1
     assert l1[1] < sph, (l1, sph)
 
 
+@pytest.mark.slow
+@BAR_RUNS
 def test_limited_viscosity_lets_the_identical_striker_stop(identical_dsph):
     """viscosity_reconstruction yes: the viscosity of same-side pairs acts on the van
     Leer limited reconstructed jump, so an elastic front is not spread by diffusion as it
@@ -120,7 +136,9 @@ def test_limited_viscosity_lets_the_identical_striker_stop(identical_dsph):
     assert abs(r[1].energy_drift) < 1e-12, r[1].summary()
 
 
-def test_stress_diffusion_removes_the_interface_odd_even_columns():
+@pytest.mark.slow
+@BAR_RUNS
+def test_stress_diffusion_removes_the_interface_odd_even_columns(once):
     """stress_diffusion kappa: the stress's linear-reconstruction residual diffused at the
     rate kappa c h.  The odd-even columns the impact writes into the first columns of
     each bar are a stress pattern no pair force can see; the diffusion removes them.
@@ -131,7 +149,7 @@ def test_stress_diffusion_removes_the_interface_odd_even_columns():
     2.68e-4, 1.79e-4 at n = 100, 200, 400, the default 1.40e-3, 5.59e-4, 2.54e-4: the
     diffusion is an O(h) term and no longer converges faster than the default."""
     diffusion = {"pairx": "stress_diffusion 0.05"}
-    plain = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3) for n in (100, 200)]
+    plain = [once(run_bars, BARS, n, target="aluminium", scheme="dsph", tend=0.3) for n in (100, 200)]
     diff = [run_bars(BARS, n, target="aluminium", scheme="dsph", tend=0.3, variables=diffusion)
             for n in (100, 200)]
     assert diff[0].interface_stress_l1 < 0.5 * plain[0].interface_stress_l1, (plain[0].summary(), diff[0].summary())
@@ -333,6 +351,7 @@ def _assert_same(a, b, rel):
         assert np.max(np.abs(a[key] - b[key])) <= rel * scale, (key, np.max(np.abs(a[key] - b[key])), scale)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nprocs", [2, 4])
 def test_same_trajectories_on_more_ranks(run_deck, nprocs):
     one = _dump(run_deck, "r1", 1)
@@ -340,6 +359,7 @@ def test_same_trajectories_on_more_ranks(run_deck, nprocs):
     _assert_same(one, many, 1e-9)
 
 
+@pytest.mark.mpi
 def test_newton_on_off(run_deck):
     on = _dump(run_deck, "non", 1, pre="newton on\n")
     off = _dump(run_deck, "noff", 2, pre="newton off\n")
@@ -392,6 +412,7 @@ def test_split_run_equals_one_run(run_deck):
     del split
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["dsph", "sph_contact"])
 def test_omp_variant_matches_plain_style(run_deck, scheme):
     """pair_style sph/solid/omp (full list on threads, via `suffix omp`) gives the
@@ -420,6 +441,7 @@ write_dump all custom {name}.dump id f_x0[1] f_x0[2] x y vx vy c_solid[1] c_soli
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("nprocs", [2, 4])
 def test_load_balance_rcb_keeps_the_trajectories(run_deck, nprocs):
     """fix balance (rcb, every 25 steps) during the bar impact: the per-atom solid
@@ -527,6 +549,7 @@ def test_wrong_atom_style(run_deck):
     assert_lammps_error(proc, "sph/solid", "atom_style sph")
 
 
+@pytest.mark.slow
 def test_bars_in_3d_match_the_1d_strain_answer_and_2d():
     # the same 1D-strain problem in 3D (periodic in y and z) and in 2D plane strain
     r3 = run_bars(BARS, 50, target="steel", dim=3, rows=3, tend=1.0)
@@ -570,6 +593,8 @@ print "TOTAL $(c_cons[6]:%.17g) $(c_cons[8]:%.17g) $(c_cons[7]:%.17g)"
 CORRECTED = {"scheme": "dsph_mcorr"}
 
 
+@pytest.mark.slow
+@pytest.mark.mpi
 def test_momentum_correction_same_on_more_ranks_and_newton_off(run_deck):
     """The corrected momentum needs each neighbour's B (forward communication):
     1 rank, 2 ranks and newton off give the same trajectories."""
@@ -583,12 +608,14 @@ def test_momentum_correction_same_on_more_ranks_and_newton_off(run_deck):
     assert np.max(np.abs(plain["vx"] - one["vx"])) > 1e-3
 
 
+@pytest.mark.slow
 def test_momentum_correction_omp_matches_plain_style(run_deck):
     plain = _dump(run_deck, "cplain", 1, extra_vars=CORRECTED)
     two = _dump(run_deck, "comp2", 1, extra_vars=CORRECTED, pre="package omp 2\nsuffix omp\n")
     _assert_same(plain, two, 1e-9)
 
 
+@pytest.mark.slow
 def test_momentum_correction_keeps_the_bar_answers():
     """The identical-bar exact answer (DSPH, contact interface) holds with the corrected
     momentum: inside the periodic bars B = I, so only the ends and the interface change."""
@@ -638,6 +665,7 @@ def _block(run_deck, energy, corr, deck=BLOCK):
                                     name=f"in.block-{energy}-{corr}-{len(deck)}"))
 
 
+@pytest.mark.slow
 def test_momentum_correction_does_the_work_of_the_corrected_strain_rate(run_deck):
     """A free, disordered elastic block with random velocities, no viscosity.  The
     energy equation in the DSPH form, de/dt = sigma : L / rho with the DSPH L, is
@@ -793,6 +821,8 @@ def test_hourglass_viscosity_spares_linear_fields_and_conserves_energy(run_deck)
         assert abs(net) < 1e-10 * scale, (name, net, scale)
 
 
+@pytest.mark.slow
+@pytest.mark.mpi
 @pytest.mark.parametrize("scheme,pairx", [("dsph", "hourglass 0.5"), ("dsph_contact", "hourglass 0.5"),
                                           ("dsph", "density interface_summation"),
                                           ("dsph", "viscosity 0.6 0.6 0.1 viscosity_reconstruction yes"),

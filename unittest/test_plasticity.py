@@ -38,6 +38,7 @@ def _taylor(run_deck, **variables: str) -> tuple[Dict[str, float], float]:
     return final[-1], ratio
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("material_options", ["", "strain_rate total temperature internal_energy"])
 def test_forces_see_only_stresses_on_or_inside_the_yield_surface(run_deck, material_options):
     # max sigma_vm / Y over the plastic atoms at every force evaluation of the run
@@ -47,6 +48,7 @@ def test_forces_see_only_stresses_on_or_inside_the_yield_surface(run_deck, mater
     assert 0.999 < ratio <= 1.0 + 1e-12, ratio
 
 
+@pytest.mark.slow
 def test_taylor_length_converges_in_the_time_step(run_deck):
     # the same run at CFL 0.3 and 0.15: the final length and face diameter agree to
     # 0.3 % (a dt-dependent over-stress would make the rod longer at the larger step)

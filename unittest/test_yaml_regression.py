@@ -1,6 +1,6 @@
 """LAMMPS-style YAML regression tests (unittest/force-styles/tests/*.yaml with the
 package's references in unittest/sph-dsph/tests) with the invariance checks: newton
-on/off, threads, 1/2/4 MPI ranks, restart, data file, replicate; plus the
+on/off, threads, 1 and 4 MPI ranks, restart, data file, replicate; plus the
 conservation checks every configuration must pass (net force, net power); and the
 format LAMMPS's own testers need."""
 
@@ -79,7 +79,39 @@ def test_every_reference_has_a_test():
         assert os.path.exists(os.path.join(TESTS, os.path.basename(ref))), ref
 
 
-@pytest.mark.parametrize("path", FILES, ids=[os.path.basename(f)[:-5] for f in FILES])
+# the ways of running a test, each compared with the references: the plain run (with the
+# physics checks) is the quick tier; the invariance stages, one serial and one MPI test
+# per file, are slow.  Of the runner's two MPI stages the 4-rank one is run (as ctest's
+# SPH-DSPH:NAME:mpi4 in-tree): its 2 x 2 decomposition of the 2D sets has the cut of the
+# 2-rank one and a second one across it, so the 2-rank run checks nothing more
+SERIAL_STAGES = ["newton_off", "omp", "restart", "data", "replicate"]
+MPI_STAGES = ["mpi4"]
+NOT_RUN = ["mpi2"]
+IDS = [os.path.basename(f)[:-5] for f in FILES]
+
+
+def test_the_stages_are_every_stage_once():
+    assert sorted(["plain", *SERIAL_STAGES, *MPI_STAGES, *NOT_RUN]) == sorted(yamltests.VARIANTS)
+
+
+@pytest.mark.parametrize("path", FILES, ids=IDS)
 def test_yaml(path):
-    problems = yamltests.check(path)
+    problems = yamltests.check(path, ["plain"])
+    assert not problems, "\n".join(problems[:20])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", FILES, ids=IDS)
+def test_yaml_invariance(path):
+    """newton off, threads, restart, data file, replicate: the same references."""
+    problems = yamltests.check(path, SERIAL_STAGES)
+    assert not problems, "\n".join(problems[:20])
+
+
+@pytest.mark.slow
+@pytest.mark.mpi
+@pytest.mark.parametrize("path", FILES, ids=IDS)
+def test_yaml_mpi(path):
+    """4 MPI ranks: the same references."""
+    problems = yamltests.check(path, MPI_STAGES)
     assert not problems, "\n".join(problems[:20])

@@ -21,6 +21,7 @@ def _run(tmp_path, name):
     return run_case(name, str(root), silent())["metrics"]
 
 
+@pytest.mark.slow
 def test_case1_energy_and_interface_density(tmp_path):
     m = _run(tmp_path, "steel-aluminium-140")
     # the paper's DSPH density with the SPH strain rate, the paper interface and the
@@ -41,6 +42,7 @@ def test_case1_energy_and_interface_density(tmp_path):
         m["SPH"]["steel_first_column_max_abs_rho_rel"]
 
 
+@pytest.mark.slow
 def test_case2_peak_stress_near_hugoniot(tmp_path):
     m = _run(tmp_path, "steel-aluminium-300")
     d = m["DSPH (package defaults)"]
@@ -52,6 +54,7 @@ def test_case2_peak_stress_near_hugoniot(tmp_path):
     assert d["stress_strain_rms_deviation"] < 0.15
 
 
+@pytest.mark.slow
 def test_case3_dsph_density_contact_leaves_striker_at_rest(tmp_path):
     m = _run(tmp_path, "steel-steel-20")
     # exact 1D answer: the striker is at rest after the contact (20 m/s impact); the
@@ -64,6 +67,7 @@ def test_case3_dsph_density_contact_leaves_striker_at_rest(tmp_path):
     assert m["SPH"]["striker_residual_velocity"] > 0.3 * 20.0
 
 
+@pytest.mark.slow
 def test_case4_cspm_summation_fails_dsph_summation_runs(tmp_path):
     m = _run(tmp_path, "cspm-dsph-summation")
     assert not m["CSPM summation (paper)"]["completed"]
@@ -71,12 +75,14 @@ def test_case4_cspm_summation_fails_dsph_summation_runs(tmp_path):
     assert m["DSPH summation (paper)"]["completed"]
 
 
+@pytest.mark.slow
 def test_case5_dsph_energy_changes_little_in_positions(tmp_path):
     m = _run(tmp_path, "dsph-energy")
     # the paper: energies differ, deformation the same
     assert m["final_position_max_difference_over_dx"] < 0.1
 
 
+@pytest.mark.slow
 def test_case6_no_relative_velocity_sph_equals_dsph(tmp_path):
     m = _run(tmp_path, "same-material")
     t = m["moving_together"]
@@ -85,6 +91,7 @@ def test_case6_no_relative_velocity_sph_equals_dsph(tmp_path):
     assert t["max_abs_stress_sph_Pa"] < 1.0 and t["max_abs_stress_dsph_Pa"] < 1.0
 
 
+@pytest.mark.slow
 def test_case7_bonded_beam_needs_continuous_pair(tmp_path):
     m = _run(tmp_path, "composite-beam")
     assert m["DSPH strain, declared continuous"]["max_interface_opening_over_dx"] < 1e-2

@@ -37,11 +37,14 @@ def _stable(run) -> None:
     assert max(v) < 10.0 * max(v[1:4]), (run.perturbation, max(v), v[1:4])
 
 
-@pytest.mark.parametrize("load", LOADS[:3], ids=lambda ld: ld.name)
+# the third load (copper onto aluminium, 300 MPa) is run once, on two ranks, below
+@pytest.mark.slow
+@pytest.mark.parametrize("load", LOADS[:2], ids=lambda ld: ld.name)
 def test_the_default_keeps_a_compressed_contact_at_rest(load):
     _stable(run_stack(DEFAULT, load, NOISE, nsteps=STEPS))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", MODES[1:], ids=lambda m: m.name)
 def test_no_lattice_mode_of_the_default_grows_at_the_interface(mode):
     """Each mode on the two-type stack grows no faster than on the same lattice as one
@@ -56,14 +59,19 @@ def test_no_lattice_mode_of_the_default_grows_at_the_interface(mode):
     assert one.growth <= (3e-4 if mode.name == "(1, 1) u_x" else STABLE), (mode.name, one.growth)
 
 
+@pytest.mark.slow
+@pytest.mark.mpi
 def test_the_stack_is_at_rest_on_two_ranks():
+    """Unequal materials (copper | aluminium, 300 MPa) at rest, on two ranks."""
     _stable(run_stack(DEFAULT, LOADS[2], NOISE, nsteps=STEPS, nprocs=2))
 
 
+@pytest.mark.slow
 def test_stable_at_the_step_of_fix_sph_solid_dt():
     _stable(run_stack(DEFAULT, LOADS[2], NOISE, nsteps=STEPS, cfl=0.3, adaptive=True))
 
 
+@pytest.mark.slow
 def test_the_one_sided_deviatoric_rate_grows_a_transverse_mode():
     run = run_stack(FORMER, LOADS[0], NOISE, nsteps=3000)
     assert run.growth > 0.02, run.growth

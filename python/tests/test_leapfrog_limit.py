@@ -17,6 +17,7 @@ from lammps_dsph.leapfrog_limit import lattice_limit, operator_max_frequency
 from lammps_dsph.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, criterion_step, measure_case, stable_at
 
 
+@pytest.mark.slow
 def test_lattice_symbol_is_the_largest_frequency_of_the_assembled_operator():
     """Two derivations of omega_max (Fourier symbol, assembled G^T V C G) agree on a
     periodic lattice, whose wave vectors are the multiples of 2 pi / n."""
@@ -28,6 +29,7 @@ def test_lattice_symbol_is_the_largest_frequency_of_the_assembled_operator():
         assert omega * H / C_LONG == pytest.approx(symbol.h_gmax, rel=1e-10)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim, expected", [(1, 1.934), (2, 1.849), (3, 1.806)])
 def test_lattice_limit_of_the_sound_speed_criterion(dim, expected):
     """dt = C h / c is stable up to C = 2 / (h max|g|): 1.93, 1.85, 1.81 in 1, 2, 3 D at
@@ -37,6 +39,7 @@ def test_lattice_limit_of_the_sound_speed_criterion(dim, expected):
     assert limit.h_gmax < limit.beta_h
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_time_step_limit_is_the_energy_argument(case):
     """Stable at 0.98 x 2/omega_max (K + E_el bounded over 600 steps), unstable at 1.02 x
@@ -52,6 +55,7 @@ def test_time_step_limit_is_the_energy_argument(case):
     assert limit.criterion_cfl_limit > 1.0, limit
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kappa", [0.05, 10.0])
 def test_time_step_criterion_covers_the_stress_diffusion(kappa):
     """With stress_diffusion the criterion's step (cfl 1) shrinks by the damped-leapfrog

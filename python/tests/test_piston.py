@@ -179,6 +179,9 @@ def piston_runs():
             "corrected": run_piston(200, sol=SOL, pairx="momentum_correction yes")}
 
 
+# the two tests that read the module's runs: slow, on one worker (the runs made once)
+@pytest.mark.slow
+@pytest.mark.xdist_group("piston")
 def test_deck_plateaus(piston_runs):
     m = piston_runs["default"].metrics
     assert m is not None, piston_runs["default"].error
@@ -195,6 +198,8 @@ def test_deck_plateaus(piston_runs):
     assert abs(c.u_plastic - 20.0) < 0.01
 
 
+@pytest.mark.slow
+@pytest.mark.xdist_group("piston")
 def test_deck_precursor_is_present(piston_runs):
     m, p = piston_runs["default"].metrics, piston_runs["default"].profile
     # two separate fronts, each within 2 % of its exact position
@@ -208,6 +213,7 @@ def test_deck_precursor_is_present(piston_runs):
     assert np.all(p.plastic_strain[p.x > m.x_elastic] < 1e-6)
 
 
+@pytest.mark.slow
 def test_deck_plastic_front_converges_in_dt():
     """Between cfl 0.3 and 0.075 the plastic front of an elastic-plastic material must
     change by less than 3 % (a fluid's changes by 0.4 %).  With the return applied only

@@ -19,11 +19,33 @@ from lammps_dsph.riemann import State, star_state
 from lammps_dsph.workprecision import Row, slope
 
 
+# The tests read one quick report, made once (xdist group "report": one worker), in a
+# smaller profile than `report --quick`: the two coarsest resolutions of the bars, the
+# separating blocks and the function tests (the tests read the smallest), every
+# resolution of the two shock tubes (the tests check each), and of the stability table the
+# degenerate configurations only (the stability cases are asserted by test_stability.py and
+# test_interface_lattice.py on their own runs; here the section must render).
+SMALL = report.Profile(bars=(12, 25), bars_peer=(12, 25), separating=(8, 16), ft_1d=(1, 2), ft_nd=(1, 2),
+                       shock=report.QUICK.shock, sod=report.QUICK.sod)
+STABILITY_CASES = ("degenerate",)
+
+
+def reads_the_report(test):
+    """A slow test that reads the one quick report."""
+    return pytest.mark.slow(pytest.mark.xdist_group("report")(test))
+
+
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
+    from lammps_dsph import stability
+
     folder = tmp_path_factory.mktemp("report")
     lines: list[str] = []
-    path = report.main(ROOT, quick=True, dt_series=True, folder=str(folder), progress=Progress("report", lines.append))
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(report, "QUICK", SMALL)
+        mp.setattr(stability, "CASES", {name: stability.CASES[name] for name in STABILITY_CASES})
+        path = report.main(ROOT, quick=True, dt_series=True, folder=str(folder),
+                           progress=Progress("report", lines.append))
     data = json.loads((folder / "results.json").read_text())
     return Path(path).read_text(), [Row(**r) for r in data["rows"]], folder, lines
 
@@ -43,6 +65,7 @@ def test_slope_of_a_power_law():
     assert np.isnan(slope(n, np.zeros(4)))
 
 
+@reads_the_report
 def test_quick_report_regenerates(quick):
     text, rows, folder, lines = quick
     # the known failures: SPH with the continuity density (rho < 0 at the density jump of
@@ -66,6 +89,7 @@ def test_quick_report_regenerates(quick):
     assert all("s left)" in x for x in steps[1:])
 
 
+@reads_the_report
 def test_bars_smallest_runs(quick):
     by = _by(quick[1], "bars-steel", 25)
     assert by["SPH"].errors["interface_stress"] < 0.05
@@ -84,6 +108,7 @@ def test_bars_smallest_runs(quick):
         assert row.errors["interface_stress_L1"] >= row.errors["interface_stress"] * (1 - 1e-12), row
 
 
+@reads_the_report
 def test_function_tests_dsph_exact_sph_cspm_not(quick):
     for problem in ("function-tests-1d", "function-tests-2d", "function-tests-3d"):
         by = _by(quick[1], problem, 1)
@@ -93,6 +118,7 @@ def test_function_tests_dsph_exact_sph_cspm_not(quick):
             assert by["CSPM"].errors[error] > 0.5, (problem, error)
 
 
+@reads_the_report
 def test_separating_blocks_dsph_no_spurious_stress(quick):
     by = _by(quick[1], "separating-blocks", 8)
     for scheme in ("DSPH (paper interface)", "DSPH (Riemann interface, defaults)"):
@@ -114,6 +140,7 @@ def _assert_gas_default_against_summation(rows, problem: str, resolutions) -> No
         assert default.errors["L1_rho"] < 1.1 * summ.errors["L1_rho"], (problem, n)
 
 
+@reads_the_report
 def test_shock_tube_against_exact_riemann_solution(quick):
     rows = quick[1]
     by = _by(rows, "shock-tube", 400)
@@ -144,6 +171,7 @@ def test_shock_tube_against_exact_riemann_solution(quick):
     assert hist["error"][-1] > 1.05 * hist["error"][0]
 
 
+@reads_the_report
 def test_sod_shock_tube_against_exact_riemann_solution(quick):
     p, u = star_state(State(1.0, 0.0, 1.0), State(0.125, 0.0, 0.1), 1.4)
     assert p == pytest.approx(0.30313, abs=1e-5) and u == pytest.approx(0.92745, abs=1e-5)

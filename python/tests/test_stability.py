@@ -28,6 +28,7 @@ def test_zero_crossing_period_of_a_sine():
     assert st.oscillation_period(t, 0.01 * np.sin(2 * np.pi * t / 0.254)) == pytest.approx(0.254, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_oscillating_plate_period_coarse_sph(tmp_path):
     # 5 particles across the thickness (dx = 4 mm), SPH, no artificial stress: the
     # measured period is 0.284 s, 12 % above the plate-theory 0.254 s.  The SPH plates
@@ -42,6 +43,7 @@ def test_oscillating_plate_period_coarse_sph(tmp_path):
     assert m["min_nn_spacing_ratio"] > 0.5 and m["max_nn_spacing_ratio"] < 1.5
 
 
+@pytest.mark.slow
 def test_rubber_rings_artificial_stress_removes_clumping(tmp_path):
     # SPH, dx = 2 mm, to t = 3 ms: without artificial stress particles of a ring pair
     # up (tensile instability; measured nearest-neighbour distance 0.06 dx at 2 ms),
@@ -84,6 +86,7 @@ def test_whipple_sph_2d_coarse_debris_cloud(tmp_path):
     assert abs(st.table_row(run)["energy_drift"]) < 1e-3
 
 
+@pytest.mark.slow
 def test_unstable_run_stops_with_a_guard_rail(tmp_path):
     # the paper's interface (tension across the type pair, no contact velocity) on a
     # compressed two-type stack at rest goes unstable from round-off (measured: an atom
@@ -99,6 +102,7 @@ def test_unstable_run_stops_with_a_guard_rail(tmp_path):
     assert "Segmentation" not in run.error
 
 
+@pytest.mark.slow
 def test_amin_keeps_the_dsph_whipple_run_stable(tmp_path):
     # the completeness floor `amin 0.4` (pair_style sph/solid): particles whose
     # correction matrix has tr(A)/D < 0.4 (fragments, particles leaving a surface) keep
@@ -115,6 +119,7 @@ def test_amin_keeps_the_dsph_whipple_run_stable(tmp_path):
 # (the Whipple shield with density_correction trace completed while the forces saw
 # stresses outside the yield surface; with the return in every stress update it
 # stops at step 282, rho < 0, and is no longer claimed here)
+@pytest.mark.slow
 @pytest.mark.parametrize("case,variables", [
     ("rubber-rings", dict(dx="0.002", every="1", tend="0.006")),
 ])
@@ -128,6 +133,7 @@ def test_trace_density_correction_keeps_dsph_stable(tmp_path, case, variables):
     assert abs(st.table_row(run)["energy_drift"]) < 3e-3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case,variables", [
     ("oscillating-plate", dict(dx="0.004", every="1", astress="")),
     ("rubber-rings", dict(dx="0.002", every="1", tend="0.012", astress="")),
@@ -155,6 +161,7 @@ def test_corrected_momentum_keeps_dsph_stable(tmp_path, case, variables):
         assert st.rings_metrics(run)["ring1_velocity_end"] < 0.0
 
 
+@pytest.mark.slow
 def test_default_with_hourglass_and_artificial_stress_keeps_the_1mm_rings_whole_and_bouncing(tmp_path):
     # the 1 mm rubber rings with the default scheme, `hourglass 0.5` and
     # `artificial_stress 1.0 4 dx` (stability.STRONG_ASTRESS; with Gray et al.'s 0.3 the

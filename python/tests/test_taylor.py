@@ -21,6 +21,7 @@ from lammps_dsph.taylor import (CASES, D0_MM, L0_MM, Case, TaylorRun, example_di
                                 table)
 
 
+@pytest.mark.slow
 def test_coarse_copper_190_dsph(tmp_path):
     case = CASES["cu-190"]
     run = run_case(case, "dsph", 6, tmp_path)

@@ -38,27 +38,32 @@ def _growth(option: str, mode: Mode, strain: float = 1e-3, cfl: float = 0.3) -> 
     return run.growth
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["default", "SPH"])
 def test_the_lattice_is_unstable_in_tension_only(scheme):
     assert _growth(scheme, COLUMNS) > 0.02
     assert abs(_growth(scheme, COLUMNS, strain=-1e-3)) < 2e-3
 
 
+@pytest.mark.slow
 def test_artificial_stress_of_gray_et_al_stops_the_growth():
     assert abs(_growth("default, artificial stress 0.3", COLUMNS)) < 2e-3
     assert abs(_growth("default, artificial stress 0.3", DIAGONAL)) < 2e-3
 
 
+@pytest.mark.slow
 def test_a_strong_artificial_stress_is_unstable_itself():
     assert _growth("default, artificial stress 1.0", COLUMNS) > 2.0 * _growth("default", COLUMNS)
     assert _growth("default, artificial stress 1.0", DIAGONAL) > 0.05
     assert abs(_growth("default", DIAGONAL)) < 2e-3
 
 
+@pytest.mark.slow
 def test_hourglass_term_slows_the_column_mode():
     assert 0.0 <= _growth("default, hourglass 0.5", COLUMNS) < 0.1 * _growth("default", COLUMNS)
 
 
+@pytest.mark.slow
 def test_growth_rate_does_not_depend_on_the_time_step():
     a = _growth("default", COLUMNS, cfl=0.3)
     b = _growth("default", COLUMNS, cfl=0.15)
