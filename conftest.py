@@ -47,7 +47,8 @@ def _lammps_binary_directly() -> None:
     plugins = [ep.load()() for ep in metadata.entry_points(group="lammps.plugins")]
     mpi = mpi_library_dir()
     for key, values in (("LD_LIBRARY_PATH", [mpi] if mpi else []), ("LAMMPS_PLUGIN_PATH", plugins)):
-        os.environ[key] = ":".join([*values, *filter(None, [os.environ.get(key)])])
+        old = [x for x in os.environ.get(key, "").split(":") if x]
+        os.environ[key] = ":".join(dict.fromkeys([*values, *old]))
     os.environ["DSPH_LMP"] = binary
 
 

@@ -351,8 +351,9 @@ def _assert_same(a, b, rel):
         assert np.max(np.abs(a[key] - b[key])) <= rel * scale, (key, np.max(np.abs(a[key] - b[key])), scale)
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("nprocs", [2, 4])
+# 2 ranks: 4 ranks oversubscribe the 2 cores (40 times the 2-rank run's time); the
+# 2 x 2 decomposition of every configuration is the YAML tests' 4-rank stage
+@pytest.mark.parametrize("nprocs", [2])
 def test_same_trajectories_on_more_ranks(run_deck, nprocs):
     one = _dump(run_deck, "r1", 1)
     many = _dump(run_deck, f"r{nprocs}", nprocs)
@@ -441,8 +442,7 @@ write_dump all custom {name}.dump id f_x0[1] f_x0[2] x y vx vy c_solid[1] c_soli
 """
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("nprocs", [2, 4])
+@pytest.mark.parametrize("nprocs", [2])    # as above
 def test_load_balance_rcb_keeps_the_trajectories(run_deck, nprocs):
     """fix balance (rcb, every 25 steps) during the bar impact: the per-atom solid
     state migrates with its atoms, so the trajectories equal the 1-rank run."""

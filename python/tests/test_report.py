@@ -22,12 +22,15 @@ from lammps_dsph.workprecision import Row, slope
 # The tests read one quick report, made once (xdist group "report": one worker), in a
 # smaller profile than `report --quick`: the two coarsest resolutions of the bars, the
 # separating blocks and the function tests (the tests read the smallest), every
-# resolution of the two shock tubes (the tests check each), and of the stability table the
+# resolution of the two shock tubes (the tests check each), of the stability table the
 # degenerate configurations only (the stability cases are asserted by test_stability.py and
-# test_interface_lattice.py on their own runs; here the section must render).
+# test_interface_lattice.py on their own runs; here the section must render), and the
+# Taylor bar at n = 6 with its time-step series (test_taylor.py and test_plasticity.py
+# assert the Taylor runs).
 SMALL = report.Profile(bars=(12, 25), bars_peer=(12, 25), separating=(8, 16), ft_1d=(1, 2), ft_nd=(1, 2),
                        shock=report.QUICK.shock, sod=report.QUICK.sod)
 STABILITY_CASES = ("degenerate",)
+TAYLOR_RESOLUTIONS = (6,)
 
 
 def reads_the_report(test):
@@ -37,13 +40,16 @@ def reads_the_report(test):
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
-    from lammps_dsph import stability
+    from lammps_dsph import stability, taylor
+
+    quick_plan = [(case, scheme, TAYLOR_RESOLUTIONS) for case, scheme, _ in taylor.plan(True)]
 
     folder = tmp_path_factory.mktemp("report")
     lines: list[str] = []
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(report, "QUICK", SMALL)
         mp.setattr(stability, "CASES", {name: stability.CASES[name] for name in STABILITY_CASES})
+        mp.setattr(taylor, "plan", lambda quick: quick_plan)
         path = report.main(ROOT, quick=True, dt_series=True, folder=str(folder),
                            progress=Progress("report", lines.append))
     data = json.loads((folder / "results.json").read_text())
