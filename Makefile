@@ -5,7 +5,7 @@ VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP_VENV    := $(VENV)/.stamp-venv
 STAMP_INSTALL := $(VENV)/.stamp-install
-SOURCES := $(wildcard src/SPH-DSPH/*.h src/SPH-DSPH/*.cpp python/lammps_dsph/*.py) \
+SOURCES := $(wildcard src/SPH-DSPH/*.h src/SPH-DSPH/*.cpp python/lammps_dsph/*.py python/lammps_dsph/verify/*.py) \
            CMakeLists.txt setup.py pyproject.toml
 PYTEST_ARGS ?=
 # pytest-xdist workers: both cores of the 2-core machines; loadgroup keeps the tests of

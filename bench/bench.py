@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The benchmark (lammps_dsph.bench): ``python bench/bench.py [options]`` is
+"""The benchmark (lammps_dsph.verify.bench): ``python bench/bench.py [options]`` is
 ``python -m lammps_dsph bench [options]``; see ``--help``."""
 
 from __future__ import annotations

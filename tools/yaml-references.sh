@@ -2,7 +2,7 @@
 # Regenerate the references of the YAML tests — a deliberate act, after a change
 # of the physics, never part of a test run:
 #   - the package's (unittest/sph-dsph/tests/*.yaml) on the wheel, by
-#     python -m lammps_dsph.unittest --generate;
+#     python -m lammps_dsph unittest --generate;
 #   - LAMMPS's (init_/run_ keys of unittest/force-styles/tests/*.yaml) by LAMMPS's
 #     own testers, test_pair_style -g and test_fix_timestep -g, in the build of
 #     tools/intree.sh (run first by this script).
@@ -20,7 +20,7 @@ make install >/dev/null
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=($(cd "$TESTS" && ls *.yaml))
 for name in "${names[@]}"; do
-  .venv/bin/python -m lammps_dsph.unittest --generate "$TESTS/$(basename "$name")"
+  .venv/bin/python -m lammps_dsph unittest --generate "$TESTS/$(basename "$name")"
 done
 DSPH_CACHE=$CACHE bash tools/intree.sh >/dev/null
 work=$(mktemp -d)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import assert_lammps_error, example, read_dump
-from lammps_dsph import functiontests as ft
+from lammps_dsph.verify import functiontests as ft
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,7 @@ examples/spall, examples/jc-tension and examples/brittle-rod against answers kno
 beforehand (the input spall limit, the Johnson-Cook failure strain, Grady's fragment
 size), the damage in the named state (output, restart, ranks) and bad input.
 
-Measured with the build of this commit (python -m lammps_dsph.spall / jc_tension /
+Measured with the build of this commit (python -m lammps_dsph spall / jc-tension /
 fragments write the full series to the examples' results.json):
   spall, flat flyer (cfl 0.15): first failure at t = 3.172 / 3.101 / 3.060 / 3.035
     d/c_L (exact 3), x = 0.975 / 0.950 / 0.975 / 0.981 d (exact d) at n = 20 / 40 / 80 /
@@ -26,9 +26,9 @@ import pytest
 
 from conftest import assert_lammps_error
 
-from lammps_dsph.fragments import Rod, fractures_per_length, fractures_per_length_closed, run_rod
-from lammps_dsph.jc_tension import jc_failure_strain, run_bar
-from lammps_dsph.spall import measure_run
+from lammps_dsph.verify.fragments import Rod, fractures_per_length, fractures_per_length_closed, run_rod
+from lammps_dsph.verify.jc_tension import jc_failure_strain, run_bar
+from lammps_dsph.verify.spall import measure_run
 
 
 # ---------------------------------------------------------------- spall

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import assert_lammps_error, example, read_dump
-from lammps_dsph.materials import STEEL
+from lammps_dsph.verify.materials import STEEL
 
 BARS = example("bars", "in.bars")
 

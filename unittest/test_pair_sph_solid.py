@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from conftest import assert_lammps_error, example, read_dump
-from lammps_dsph.bars import interface_columns, run_bars
-from lammps_dsph.materials import ALUMINIUM, STEEL, finite_strain_interface, impact_interface, shock_velocity_jump
+from lammps_dsph.verify.bars import interface_columns, run_bars
+from lammps_dsph.verify.materials import ALUMINIUM, STEEL, finite_strain_interface, impact_interface, shock_velocity_jump
 
 BARS = example("bars", "in.bars")
 

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from conftest import ROOT
-from lammps_dsph import unittest as yamltests
+from lammps_dsph.verify import unittest as yamltests
 
 TESTS = os.path.join(ROOT, "unittest", "force-styles", "tests")
 REFERENCES = os.path.join(ROOT, "unittest", "sph-dsph", "tests")

@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import argparse
 
 PLUGIN_FILE = "dsphplugin.so"
 
@@ -18,3 +22,9 @@ def plugin_dir() -> str:
 def plugin_path() -> str:
     """Full path of dsphplugin.so, for ``plugin load``."""
     return os.path.join(plugin_dir(), PLUGIN_FILE)
+
+
+def job(args: argparse.Namespace) -> int:
+    """Print the plugin directory (python -m lammps_dsph plugin-dir)."""
+    print(plugin_dir())
+    return 0

@@ -1,15 +1,19 @@
-"""The run layer: every deck the package runs goes through ``run_deck`` (a child ``lmp``)
-or ``run_inprocess`` (the LAMMPS Python module in this process) and comes back as a
-``Run``.  A run that stops with a LAMMPS ERROR, a Python error or a timeout is a Run
-with ``completed`` False and the first error line in ``error``; it is never raised.
+"""The run layer: ``run_deck`` runs a deck in a child ``lmp`` and returns a ``Run`` with
+its log, thermo tables, result lines and dumps.  A run that stops with a LAMMPS ERROR,
+fails to start or times out is a Run with ``completed`` False and the first error line
+in ``error``; it is never raised.  (``lammps_dsph.inprocess`` runs a deck in this
+process instead.)
 
 Times: ``wall_time`` is the whole run (start of lmp to its end); ``loop_time`` is the
-time LAMMPS spends in its run loops (the sum of the log's "Loop time of" lines; in
-process, the time of the ``run N`` commands with N > 0).  ``Run.time`` is the loop time
-where there is one, else the wall time (a deck that only evaluates, ``run 0``).
+time LAMMPS spends in its run loops (the sum of the log's "Loop time of" lines).
+``Run.time`` is the loop time where there is one, else the wall time.
 
-A deck writes what the drivers read into ``-var out DIR``: ``history.txt`` (fix
-ave/time), ``final.dump`` and, for some, ``frames.dump``; the log is ``DIR/log.lammps``.
+A deck writes its files into ``-var out DIR``; ``run_deck`` reads ``history.txt`` (fix
+ave/time), ``final.dump`` and ``frames.dump`` from there; the log is ``DIR/log.lammps``.
+
+    from lammps_dsph.runs import run_deck
+    run = run_deck("examples/bars/in.bars", {"n": 50, "scheme": "dsph"}, require=())
+    run.completed, run.thermo[-1]["Step"], run.final
 """
 
 from __future__ import annotations
@@ -18,24 +22,20 @@ import contextlib
 import os
 import re
 import shutil
-import statistics
 import subprocess
-import sys
 import tempfile
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Generic, TypeVar
 
 import numpy as np
 
 from . import schemes
-from .dumps import Array, Columns, Frame, read_frame, read_frames, read_history
-from .session import open_lammps, run_lmp
+from .dumps import Columns, Frame, read_frame, read_frames, read_history
+from .result_line import ResultLine
+from .session import run_lmp
 
 DEFAULT_TIMEOUT = 1800.0   # s
-SHORT_RUN = 0.5            # s: runs whose time is below this are repeated by ``timed``
-REPEATS = 3
 
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 
@@ -80,6 +80,18 @@ class Run:
     def scheme(self) -> str:
         return self.variables.get("scheme", "")
 
+    @property
+    def thermo(self) -> list[Columns]:
+        """The thermo tables of the log, one per run command, columns keyed by header."""
+        return thermo_blocks(self.text)
+
+    def result_line(self, tag: str) -> ResultLine:
+        """The deck's result line that starts with ``tag`` (lammps_dsph.result_line);
+        RuntimeError with the run's error if it stopped or printed none."""
+        if not self.completed:
+            raise RuntimeError(f"{self.label or self.deck}: {self.error}")
+        return ResultLine.parse(self.text, tag)
+
     def last(self, column: str) -> float:
         """The last value of a history column (nan if the run stopped or has none)."""
         if not self.completed or column not in self.history or not len(self.history[column]):
@@ -94,22 +106,6 @@ class Run:
         if not self.completed:
             out["error"] = self.error
         return out
-
-
-T = TypeVar("T")
-
-
-@dataclass
-class Measured(Run, Generic[T]):
-    """An in-process run and what its measurement returned (None if it stopped)."""
-
-    result: T | None = None
-
-    def value(self) -> T:
-        """The measurement; raises RuntimeError with the run's error if it stopped."""
-        if self.result is None:
-            raise RuntimeError(f"{self.label or self.deck}: {self.error or 'no result'}")
-        return self.result
 
 
 # ------------------------------------------------------------------ parsing
@@ -151,44 +147,6 @@ def thermo_blocks(text: str) -> list[Columns]:
         data = np.array(rows).reshape(-1, len(head))
         blocks.append({name: data[:, j] for j, name in enumerate(head)})
     return blocks
-
-
-def reference_log(text: str, keep_rows: int | None = None, timing: bool = True) -> str:
-    """A LAMMPS log for examples/*/reference: thermo blocks longer than 2 keep_rows cut to
-    their first and last keep_rows rows (None: all rows), and without the timing
-    breakdown of each run (the MPI task timing table to the neighbour counts) if not
-    ``timing``."""
-    out: list[str] = []
-    block: list[str] = []
-
-    def flush() -> None:
-        if keep_rows is not None and len(block) > 2 * keep_rows:
-            out.extend([*block[:keep_rows], f"... ({len(block) - 2 * keep_rows} thermo rows omitted) ...",
-                        *block[-keep_rows:]])
-        else:
-            out.extend(block)
-        block.clear()
-
-    skipping = False
-    for line in text.splitlines():
-        if not timing and line.startswith("MPI task timing breakdown"):
-            skipping = True
-        if skipping:
-            skipping = not line.startswith(("Total # of neighbors", "Neighbor list builds"))
-            continue
-        words = line.split()
-        if words and words[0].isdigit() and len(words) > 3:
-            block.append(line)
-        else:
-            flush()
-            out.append(line)
-    flush()
-    return "\n".join(out) + "\n"
-
-
-def slug(text: str) -> str:
-    """A file-name-safe form of a label ('DSPH (package defaults)' -> 'dsph-package-defaults')."""
-    return re.sub(r"[^A-Za-z0-9._]+", "-", text).strip("-").lower()
 
 
 def unknown_scheme(values: Mapping[str, str]) -> str:
@@ -276,144 +234,3 @@ def _read_outputs(run: Run, out: str, history: Sequence[str]) -> None:
         except ValueError:
             run.final = None
     run.frames = read_frames(os.path.join(out, "frames.dump"))
-
-
-# ------------------------------------------------------------------ in this process
-
-
-class RunTimeout(Exception):
-    """The in-process run went past its time limit."""
-
-
-class Session:
-    """The in-process LAMMPS of one run.  ``command`` and ``run`` time the run loops and
-    stop the run once it is past its deadline; the other methods read the state of the
-    atoms owned by this process."""
-
-    def __init__(self, lmp: Any, deadline: float, timeout: float):
-        self.lmp = lmp
-        self.deadline = deadline
-        self.timeout = timeout
-        self.loop_time = 0.0
-        self.steps = 0
-
-    def command(self, line: str) -> None:
-        if time.perf_counter() > self.deadline:
-            raise RunTimeout(f"timeout after {self.timeout:.0f} s")
-        words = line.split()
-        steps = int(float(words[1])) if len(words) > 1 and words[0] == "run" else 0
-        start = time.perf_counter()
-        self.lmp.command(line)
-        if steps > 0:
-            self.loop_time += time.perf_counter() - start
-            self.steps += steps
-
-    def run(self, steps: int, pre: bool = True, post: bool = True) -> None:
-        self.command(f"run {steps}" + ("" if pre else " pre no") + ("" if post else " post no"))
-
-    def file(self, path: str) -> None:
-        self.lmp.file(path)
-
-    def equal(self, name: str) -> float:
-        """The value of an equal-style variable."""
-        return float(self.lmp.extract_variable(name))
-
-    def setting(self, name: str) -> Any:
-        """A global setting (extract_global: dt, nlocal, ...)."""
-        return self.lmp.extract_global(name)
-
-    def natoms(self) -> int:
-        return int(self.lmp.get_natoms())
-
-    def thermo(self, keyword: str) -> float:
-        return float(self.lmp.get_thermo(keyword))
-
-    def atoms(self, name: str) -> Array:
-        """A per-atom property of the owned atoms (x, v, type, id, mass, ...)."""
-        nlocal = int(self.lmp.extract_global("nlocal"))
-        return np.array(self.lmp.numpy.extract_atom(name))[:nlocal]
-
-    def compute_atom(self, compute: str) -> Array:
-        """The per-atom array of a compute, for the owned atoms."""
-        from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
-
-        nlocal = int(self.lmp.extract_global("nlocal"))
-        return np.array(self.lmp.numpy.extract_compute(compute, LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[:nlocal]
-
-
-@contextlib.contextmanager
-def quiet_stdout() -> Iterator[None]:
-    """Send file descriptor 1 to /dev/null for the duration (C-level printf included:
-    MACHDYN writes its set-up banner with printf)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        with contextlib.suppress(Exception):
-            sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
-
-
-def run_inprocess(deck: str | os.PathLike[str] | None, variables: Mapping[str, object] | None,
-                  measure: Callable[[Session], T], *, label: str = "", quiet: bool = False,
-                  timeout: float = DEFAULT_TIMEOUT) -> Measured[T]:
-    """Open a LAMMPS in this process with ``-var`` settings, read the deck (if any), and
-    call ``measure`` with the Session; its return value is the run's ``result``."""
-    deck = os.path.abspath(os.fspath(deck)) if deck is not None else ""
-    values = with_table(variables)
-    run: Measured[T] = Measured(label=label, deck=deck,
-                                variables={k: v for k, v in values.items() if k != "schemes"})
-    run.error = unknown_scheme(values)
-    if run.error:
-        return run
-    args = ["-log", "none", "-screen", "none"]
-    for key, value in values.items():
-        args += ["-var", key, value]
-    start = time.perf_counter()
-    with quiet_stdout() if quiet else contextlib.nullcontext():
-        try:
-            lmp = open_lammps(args)
-        except Exception as exc:
-            run.error = _exception_line(exc)
-            run.wall_time = time.perf_counter() - start
-            return run
-        session = Session(lmp, start + timeout, timeout)
-        try:
-            if deck:
-                session.file(deck)
-            run.result = measure(session)
-            run.completed = True
-            run.atoms = session.natoms()
-        except Exception as exc:  # a LAMMPS ERROR, a timeout or a failed measurement is a result
-            run.error = _exception_line(exc)
-        finally:
-            lmp.close()
-    run.wall_time = time.perf_counter() - start
-    run.loop_time, run.steps = session.loop_time, session.steps
-    return run
-
-
-def _exception_line(exc: BaseException) -> str:
-    lines = [x.strip() for x in str(exc).splitlines() if x.strip()]
-    return lines[0] if lines else type(exc).__name__
-
-
-# ------------------------------------------------------------------ repeated short runs
-
-R = TypeVar("R", bound=Run)
-
-
-def timed(make: Callable[[], R], short: float = SHORT_RUN, repeats: int = REPEATS) -> tuple[R, float, int]:
-    """Run once; if the run completed in less than ``short`` s, repeat it (up to
-    ``repeats`` runs in all) and keep the median time.  Returns the first run, the time
-    and the number of runs."""
-    run = make()
-    times = [run.time]
-    while run.completed and times[0] < short and len(times) < repeats:
-        times.append(make().time)
-    return run, statistics.median(times), len(times)

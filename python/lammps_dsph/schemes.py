@@ -11,6 +11,7 @@ lines when a deck includes the file; this module parses the same lines.
 
 from __future__ import annotations
 
+import argparse
 import functools
 import os
 import re
@@ -118,3 +119,12 @@ def _load(path: str) -> Table:
 def load(root: str | None = None) -> Table:
     """The scheme table of the checkout (read once per path)."""
     return _load(table_path(root))
+
+
+def job(args: argparse.Namespace) -> int:
+    """Print the table (python -m lammps_dsph schemes)."""
+    table = load()
+    print(f"Named schemes of pair_style sph/solid ({table.path}; -var scheme NAME, default {table.default}):")
+    for s in table.schemes.values():
+        print(f"  {s.name:34s} {s.label:44s} {s.keywords or '(the package defaults)'}")
+    return 0

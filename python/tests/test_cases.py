@@ -9,8 +9,8 @@ import shutil
 import pytest
 
 from conftest import EXAMPLES
-from lammps_dsph.cases import run_case
-from lammps_dsph.progress import silent
+from lammps_dsph.verify.cases import run_case
+from lammps_dsph.verify.progress import silent
 
 
 def _run(tmp_path, name):

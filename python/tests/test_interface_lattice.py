@@ -5,7 +5,7 @@ not move.  The deck's state is an exact equilibrium of every scheme (the lattice
 its spacing, rho from the linear EOS, m/rho = dx^2), seeded with a random velocity of
 1.5e-14 m/s (velocity ... loop geom) or one lattice mode of 1e-10 dx.  What the tests
 assert, with the growth rate of the largest speed per acoustic time dx/c_L
-(lammps_dsph.interface_lattice.growth_rate):
+(lammps_dsph.verify.interface_lattice.growth_rate):
 - the default is stable in compression: the noise (every mode), equal and unequal
   materials, 300 MPa and 1 GPa, 1 and 2 ranks, and at the time step of fix sph/solid/dt
   (cfl 0.3, its default); and no single mode grows faster at the interface than in one
@@ -18,7 +18,7 @@ assert, with the growth rate of the largest speed per acoustic time dx/c_L
 from __future__ import annotations
 
 import pytest
-from lammps_dsph.interface_lattice import LOADS, MODES, NOISE, OPTIONS, Option, run_stack
+from lammps_dsph.verify.interface_lattice import LOADS, MODES, NOISE, OPTIONS, Option, run_stack
 
 DEFAULT, FORMER = OPTIONS[0], OPTIONS[1]
 ONE_BODY = Option("default, one body", bonded=True)

@@ -1,5 +1,5 @@
 """The stability limit of the time step, against the energy argument of
-lammps_dsph.leapfrog_limit (numpy, independent of the C++): the linearised corrected
+lammps_dsph.verify.leapfrog_limit (numpy, independent of the C++): the linearised corrected
 scheme is M u'' = -K u with K = G^T V C G, and fix sph/solid's kick-drift-kick keeps it
 bounded exactly when omega_max dt < 2.  The code must be stable just below that time
 step and blow up just above it (examples/time-step-limit), on lattices, disordered
@@ -13,8 +13,8 @@ import itertools
 import numpy as np
 import pytest
 
-from lammps_dsph.leapfrog_limit import lattice_limit, operator_max_frequency
-from lammps_dsph.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, criterion_step, measure_case, stable_at
+from lammps_dsph.verify.leapfrog_limit import lattice_limit, operator_max_frequency
+from lammps_dsph.verify.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, criterion_step, measure_case, stable_at
 
 
 @pytest.mark.slow

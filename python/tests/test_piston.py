@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from lammps_dsph.piston import (COPPER, Material, acoustic, front_positions, profiles, solve)
+from lammps_dsph.verify.piston import (COPPER, Material, acoustic, front_positions, profiles, solve)
 
 SOL = solve(COPPER, 20.0)
 
@@ -174,7 +174,7 @@ def _a_xx(hfac: float) -> float:
 
 @pytest.fixture(scope="module")
 def piston_runs():
-    from lammps_dsph.piston_check import run_piston
+    from lammps_dsph.verify.piston_check import run_piston
     return {"default": run_piston(400, sol=SOL),
             "corrected": run_piston(200, sol=SOL, pairx="momentum_correction yes")}
 
@@ -222,7 +222,7 @@ def test_deck_plastic_front_converges_in_dt():
     The elastic precursor's width then moves by 1.1 % (0.487 / 0.490 / 0.492 mm, first
     order: the kink of the yield transition at its top is integrated to O(dt) once per
     particle); the plateaus and the front positions do not move."""
-    from lammps_dsph.piston_check import run_piston
+    from lammps_dsph.verify.piston_check import run_piston
     coarse, fine = run_piston(200, cfl=0.3, sol=SOL), run_piston(200, cfl=0.075, sol=SOL)
     assert coarse.metrics is not None and fine.metrics is not None
     assert abs(coarse.metrics.width_elastic / fine.metrics.width_elastic - 1.0) < 0.02

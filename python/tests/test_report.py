@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-from lammps_dsph import problems, report
-from lammps_dsph.machdyn import LABEL as PEER
-from lammps_dsph.progress import Progress
-from lammps_dsph.riemann import State, star_state
-from lammps_dsph.workprecision import Row, slope
+from lammps_dsph.verify import problems, report
+from lammps_dsph.verify.machdyn import LABEL as PEER
+from lammps_dsph.verify.progress import Progress
+from lammps_dsph.verify.riemann import State, star_state
+from lammps_dsph.verify.workprecision import Row, slope
 
 
 # The tests read one quick report, made once (xdist group "report": one worker), in a
@@ -215,7 +215,7 @@ def test_a_failing_section_is_a_visible_failed_section(tmp_path):
 def test_failure_section_renders_the_three_examples():
     """The report's failure section is made from the examples' results.json: each of
     the three examples has its table (a missing file would be said, not skipped)."""
-    from lammps_dsph.failure_report import failure_section
+    from lammps_dsph.verify.failure_report import failure_section
 
     md = failure_section()
     for title in ("### Spall", "### Johnson-Cook ductile failure", "### Brittle fragmentation"):

@@ -1,4 +1,4 @@
-"""Exact Riemann solver (lammps_dsph.riemann) against published and independent values.
+"""Exact Riemann solver (lammps_dsph.verify.riemann) against published and independent values.
 
 Published values: Toro (2009), 3rd ed., Tables 4.2-4.3 (tests 1-5, gamma = 1.4), and the
 Liu & Liu shock-tube set-up (examples/README.md, Exact answers).
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from lammps_dsph.riemann import State, sample, star_state, wave_positions
+from lammps_dsph.verify.riemann import State, sample, star_state, wave_positions
 
 GAMMA = 1.4
 

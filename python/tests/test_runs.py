@@ -1,5 +1,5 @@
 """The run layer (lammps_dsph.runs), the scheme table (examples/common/in.schemes,
-lammps_dsph.schemes) and the time-step series (lammps_dsph.timestep): a run that fails
+lammps_dsph.schemes) and the time-step series (lammps_dsph.verify.timestep): a run that fails
 is a record, never an exception, and LAMMPS and Python read the same table."""
 
 from __future__ import annotations
@@ -10,8 +10,9 @@ import subprocess
 import pytest
 
 from conftest import example
-from lammps_dsph import runs, schemes, timestep
-from lammps_dsph.progress import Progress
+from lammps_dsph import inprocess, runs, schemes
+from lammps_dsph.verify import timestep, workprecision
+from lammps_dsph.verify.progress import Progress
 from lammps_dsph.session import open_lammps
 
 BARS = example("bars", "in.bars")
@@ -50,7 +51,7 @@ def test_unknown_scheme_is_a_lammps_error_and_a_python_error(run_deck):
         lmp.close()
     # the run layer: a recorded error, before any LAMMPS is started
     for run in (runs.run_deck(BARS, {"scheme": "nonesuch"}),
-                runs.run_inprocess(BARS, {"scheme": "nonesuch"}, lambda session: 0)):
+                inprocess.run_inprocess(BARS, {"scheme": "nonesuch"}, lambda session: 0)):
         assert not run.completed and run.error.startswith("ERROR: unknown scheme nonesuch")
     with pytest.raises(KeyError, match="unknown scheme 'nonesuch'"):
         schemes.load()["nonesuch"]
@@ -106,19 +107,19 @@ def test_missing_output_is_a_failed_run(tmp_path):
 
 
 def test_inprocess_run_records_errors_and_times_run_commands():
-    def measure(session: runs.Session) -> int:
+    def measure(session: inprocess.Session) -> int:
         session.run(0, post=False)
         session.run(25, pre=False, post=False)
         return int(session.natoms())
 
-    good = runs.run_inprocess(BARS, {"n": 10}, measure, label="good")
+    good = inprocess.run_inprocess(BARS, {"n": 10}, measure, label="good")
     assert good.completed and good.value() == 80 and good.steps == 25 and 0.0 < good.loop_time <= good.wall_time
 
-    def broken(session: runs.Session) -> int:
+    def broken(session: inprocess.Session) -> int:
         session.command("fix nope all no_such_style")
         return 0
 
-    bad = runs.run_inprocess(BARS, {"n": 10}, broken, label="bad")
+    bad = inprocess.run_inprocess(BARS, {"n": 10}, broken, label="bad")
     assert not bad.completed and bad.result is None and bad.error.startswith("ERROR")
     with pytest.raises(RuntimeError, match="bad: ERROR"):
         bad.value()
@@ -131,11 +132,11 @@ def test_timed_repeats_only_short_completed_runs():
         calls.append(seconds)
         return runs.Run("r", "deck", {}, completed=ok, wall_time=seconds, loop_time=seconds)
 
-    run, seconds, count = runs.timed(lambda: make(0.1))
+    run, seconds, count = workprecision.timed(lambda: make(0.1))
     assert count == 3 and seconds == 0.1 and len(calls) == 3
-    run, seconds, count = runs.timed(lambda: make(2.0))
+    run, seconds, count = workprecision.timed(lambda: make(2.0))
     assert count == 1 and seconds == 2.0
-    run, seconds, count = runs.timed(lambda: make(0.1, ok=False))
+    run, seconds, count = workprecision.timed(lambda: make(0.1, ok=False))
     assert count == 1 and not run.completed
 
 

@@ -1,4 +1,4 @@
-"""The shock-tube example's runner (lammps_dsph.shock_tube) against the exact Riemann
+"""The shock-tube example's runner (lammps_dsph.verify.shock_tube) against the exact Riemann
 solution, and the report's refresh of one group of problems."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import shutil
 
 import pytest
 
-from lammps_dsph import report, shock_tube
+from lammps_dsph.verify import report, shock_tube
 
 from conftest import EXAMPLES
 

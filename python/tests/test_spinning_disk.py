@@ -11,7 +11,7 @@ uncorrected gradient).
 
 from __future__ import annotations
 
-from lammps_dsph.spinning_disk import VARIANTS, run_disk
+from lammps_dsph.verify.spinning_disk import VARIANTS, run_disk
 
 
 def test_default_conserves_energy_and_angular_momentum():

@@ -1,6 +1,6 @@
 """Stability cases (examples/oscillating-plate, rubber-rings, stiff-contrast,
 whipple-shield): fast coarse variants asserting what was measured to be robust.
-Each test runs the example deck through lammps_dsph.stability (one lmp at a time)."""
+Each test runs the example deck through lammps_dsph.verify.stability (one lmp at a time)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pathlib
 import numpy as np
 import pytest
 
-from lammps_dsph import stability as st
+from lammps_dsph.verify import stability as st
 from lammps_dsph.runs import Run
 
 

@@ -17,8 +17,8 @@ import math
 import pytest
 
 from lammps_dsph.session import run_lmp
-from lammps_dsph.taylor import (CASES, D0_MM, L0_MM, Case, TaylorRun, example_dir, parse_final, run_case, spacing,
-                                table)
+from lammps_dsph.verify.taylor import (CASES, D0_MM, L0_MM, Case, TaylorRun, example_dir, parse_final, run_case,
+                                       spacing, table)
 
 
 @pytest.mark.slow

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lammps_dsph.taylor_profile import (Profile, load_measured, plot_profiles, profile_error,
+from lammps_dsph.verify.taylor_profile import (Profile, load_measured, plot_profiles, profile_error,
                                         read_positions, simulated_profile)
 
 

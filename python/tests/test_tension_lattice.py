@@ -3,7 +3,7 @@
 The exact answer: an elastic body under a stress far below its moduli (here 1e-3 of K)
 is stable, so a small displacement mode neither grows in tension nor in compression.
 What the tests assert against it, with the growth rate of the mode's amplitude per
-acoustic time dx/c_L (lammps_dsph.tension_lattice.growth_rate):
+acoustic time dx/c_L (lammps_dsph.verify.tension_lattice.growth_rate):
 - the default, like SPH, grows in tension (the tensile instability: Swegle et al. 1995)
   and not in compression: the lattice shows the instability with no free surface;
 - Monaghan's artificial stress with Gray et al.'s epsilon = 0.3 removes the growth
@@ -22,7 +22,7 @@ hourglass 0.5 (1, 0) +0.002; the default's (1, 0) at CFL 0.3 / 0.15 / 0.075: 0.0
 from __future__ import annotations
 
 import pytest
-from lammps_dsph.tension_lattice import OPTIONS, Mode, Option, run_mode
+from lammps_dsph.verify.tension_lattice import OPTIONS, Mode, Option, run_mode
 
 COLUMNS = Mode(1.0, 0.0)
 DIAGONAL = Mode(0.5, 0.5)

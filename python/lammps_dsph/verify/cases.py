@@ -10,6 +10,7 @@ plots.
 
 from __future__ import annotations
 
+import argparse
 import glob
 import json
 import os
@@ -21,13 +22,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from . import schemes
-from .dumps import Array, Frame, read_dump
+from .. import schemes
+from ..dumps import Array, Frame, read_dump
+from ..runs import Run, run_deck
+from ..session import repo_root
 from .materials import AL_6061, SHOCK, STEEL_4340, ShockSolid, hugoniot_interface
 from .plots import pyplot
 from .progress import Progress
-from .reflogs import reference_log_name
-from .runs import Run, run_deck, slug
+from .reflogs import reference_log_name, slug
 
 DX = 0.005
 HISTORY_COLUMNS = ("step", "v_striker", "v_target", "gap", "A_sxx", "A_exx", "A_p", "A_Y", "A_e", "etotal")
@@ -516,3 +518,25 @@ def flagship(root: str) -> int:
     print("Paper (Fig. 4): SPH - the steel sticks to the aluminium, which fractures at the interface;")
     print("DSPH - the steel rebounds.  See examples/README.md for what we measure, case by case.")
     return 0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("name", help="case folder name under examples/, or 'all'")
+
+
+def job(args: argparse.Namespace) -> int:
+    """python -m lammps_dsph case NAME|all"""
+    names = list(CASES) if args.name == "all" else [args.name]
+    for name in names:
+        if name not in CASES:
+            print(f"unknown case '{name}'; known: {', '.join(CASES)}")
+            return 2
+        print(CASES[name].title)
+        run_case(name, repo_root())
+        print(f"  results: examples/{name}/results.json")
+    return 0
+
+
+def flagship_job(args: argparse.Namespace) -> int:
+    """python -m lammps_dsph run (make run)"""
+    return flagship(repo_root())

@@ -23,7 +23,7 @@ from there reaches the free face, that face has slowed by exactly
 whatever the peak (sigma_peak = rho0 c_L u_peak/2 from the free-face peak
 u_peak, which the smearing of the front lowers).
 
-    python -m lammps_dsph.spall [--out examples/spall]
+    python -m lammps_dsph spall [--out examples/spall]
 """
 
 from __future__ import annotations
@@ -40,8 +40,8 @@ from typing import TypedDict
 import numpy as np
 from numpy.typing import NDArray
 
-from .result_line import ResultLine
-from .session import repo_root, run_lmp
+from ..result_line import ResultLine
+from ..session import repo_root, run_lmp
 
 D_FLYER = 0.002  # must match examples/spall/in.spall
 
@@ -191,11 +191,6 @@ def job(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
 
 def _plot(rows: Sequence[SpallRun], path: str) -> None:
     import matplotlib
@@ -233,7 +228,3 @@ def _plot(rows: Sequence[SpallRun], path: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

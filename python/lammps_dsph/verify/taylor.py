@@ -26,13 +26,14 @@ import shutil
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 
-from . import schemes, taylor_profile, timestep
-from .dumps import read_dump
+from .. import schemes
+from ..dumps import read_dump
+from ..runs import run_deck
+from ..session import repo_root
+from . import taylor_profile, timestep
 from .plots import pyplot
 from .progress import Progress
-from .reflogs import reference_log_name
-from .runs import reference_log, run_deck
-from .session import repo_root
+from .reflogs import reference_log, reference_log_name
 
 L0_MM = 25.4
 D0_MM = 7.62
@@ -584,7 +585,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "examples/taylor-bar/reference")
 
 
-def main(args: argparse.Namespace) -> int:
+def job(args: argparse.Namespace) -> int:
     out = pathlib.Path(args.out)
     progress = Progress("taylor")
     progress.plan(costs(args.quick, args.dt_series))

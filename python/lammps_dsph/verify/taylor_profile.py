@@ -40,7 +40,7 @@ The radius errors r_c - r_m are also given at z = 0, 2, 5 and 10 mm.
 
 Lengths are in mm throughout; dump positions in m are converted with ``scale``.
 
-    python -m lammps_dsph.taylor_profile out/final.dump --material copper --dx 0.0009525 \\
+    python -m lammps_dsph taylor-profile out/final.dump --material copper --dx 0.0009525 \\
         [--plot profile.png]
 """
 
@@ -54,8 +54,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dumps import read_frame
-from .session import repo_root
+from ..dumps import read_frame
+from ..session import repo_root
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
 
@@ -234,13 +234,3 @@ def job(args: argparse.Namespace) -> int:
     if args.plot:
         plot_profiles([computed], measured, args.plot)
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="profile error of a Taylor-bar final dump")
-    add_arguments(ap)
-    return job(ap.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

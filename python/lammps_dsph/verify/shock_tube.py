@@ -13,13 +13,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import schemes
-from .dumps import Frame
+from .. import schemes
+from ..dumps import Frame
+from ..runs import run_deck
+from ..session import repo_root
 from .plots import pyplot
 from .problems import LIU, SOD, T_END, Tube, shock_errors
 from .riemann import State, sample, star_state
-from .runs import run_deck
-from .session import repo_root
 
 SCHEMES: tuple[str, ...] = ("paper_sph_summation", "dsph")
 SCALES: tuple[int, ...] = (1, 2, 3)

@@ -10,7 +10,7 @@ reads the per-column profile of the target at the final time, and measures
   interpolation between columns), against the exact D t;
 * the wall time of each run.
 
-    python -m lammps_dsph.piston_check [--quick] [--out examples/piston]
+    python -m lammps_dsph piston [--quick] [--out examples/piston]
 
 writes results.json (named metrics of every run) and piston.png (sigma_xx and u
 against x at each resolution over the exact profiles) into --out.
@@ -34,9 +34,10 @@ import numpy as np
 if TYPE_CHECKING:
     from .progress import Progress
 
+from ..result_line import ResultLine
+from ..session import repo_root, run_lmp
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
-from .result_line import ResultLine
-from .session import repo_root, run_lmp
+from .piston import table as exact_table
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
 DEFAULT_VISC = "0.6 0.6 0.1"  # the deck's default viscosity
@@ -395,12 +396,16 @@ def piston_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="n = 100, 200 and two time steps only")
+    parser.add_argument("--exact", action="store_true", help="print the exact answer (no run)")
     parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "piston"))
 
 
 def job(args: argparse.Namespace) -> int:
     """The check with the options of add_arguments (python -m lammps_dsph piston)."""
     sol = solve(COPPER, U_PISTON)
+    if args.exact:
+        print(exact_table(sol))
+        return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
@@ -424,13 +429,3 @@ def job(args: argparse.Namespace) -> int:
            title="copper piston at 20 m/s, 1D strain: DSPH (package defaults), cfl 0.3")
     print(f"\nwrote {out / 'results.json'} and {out / 'piston.png'}")
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    add_arguments(ap)
-    return job(ap.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -20,8 +20,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .runs import run_deck
-from .session import repo_root
+from ..runs import run_deck
+from ..session import repo_root
 
 HISTORY = ("step", "kinetic", "energy_error")
 HFAC = 1.3              # h/dx, passed to the deck (the growth rate's unit uses it)

@@ -22,10 +22,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..runs import Run, run_deck
+from ..session import repo_root
 from .leapfrog_limit import largest_correction, lattice_limit, operator_max_frequency
 from .reflogs import make_reference
-from .runs import Run, run_deck
-from .session import repo_root
 
 # the deck's material and resolution (units lj)
 BULK, SHEAR, H, RHO, MASS = 1.0, 0.5, 1.2, 1.0, 1.0
@@ -207,13 +207,3 @@ def job(args: argparse.Namespace) -> int:
     os.makedirs(args.out, exist_ok=True)
     measure(args.out)
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -28,12 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import schemes
-from .dumps import Frame
+from .. import schemes
+from ..dumps import Frame
+from ..runs import Run, run_deck
+from ..session import repo_root
 from .progress import Progress
-from .reflogs import reference_log_name
-from .runs import Run, reference_log, run_deck, slug
-from .session import repo_root
+from .reflogs import reference_log, reference_log_name, slug
 
 BASE_COLUMNS = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U")
 
@@ -765,7 +765,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with --plate-convergence: only these schemes (the other series are kept)")
 
 
-def main(args: argparse.Namespace) -> int:
+def job(args: argparse.Namespace) -> int:
     progress = Progress("stability")
     if args.plate_convergence:
         plate_convergence(progress, names=args.scheme or ("sph_contact", "dsph"))

@@ -24,11 +24,12 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from ..inprocess import run_inprocess
+from ..session import repo_root
 from . import problems as pb
 from . import stability, taylor
 from .progress import Progress
-from .runs import REPEATS, SHORT_RUN, run_inprocess
-from .workprecision import FLOOR, Problem, Row, figures, pareto, problem_summary, table
+from .workprecision import FLOOR, REPEATS, SHORT_RUN, Problem, Row, figures, pareto, problem_summary, table
 
 BIMATERIAL_BAR_METRICS = ["interface_stress", "interface_stress_L1", "interface_velocity"]
 PROBLEMS = [
@@ -362,3 +363,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="add the time-step series (CFL 0.3, 0.15, 0.075) of the Taylor bar")
     parser.add_argument("--only", choices=sorted(REFRESH_GROUPS),
                         help="run only this group of problems again and rewrite the report with the rest as it is")
+
+
+def job(args: argparse.Namespace) -> int:
+    """python -m lammps_dsph report [--quick] [--dt-series] [--only GROUP]"""
+    if args.only:
+        print(f"Report: {refresh(repo_root(), args.only)}")
+    else:
+        print(f"Report: {main(repo_root(), quick=args.quick, dt_series=args.dt_series)}")
+    return 0

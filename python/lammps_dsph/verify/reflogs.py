@@ -5,13 +5,55 @@ of the machine makefile, N the number of MPI processes."""
 
 from __future__ import annotations
 
+import argparse
+import glob
 import os
 import re
+import subprocess
+import tempfile
 from collections.abc import Iterable
 
 _VERSION = re.compile(r"^LAMMPS \((\d+) (\w{3})\w* (\d{4})")
 _GRID = re.compile(r"^\s*(\d+) by (\d+)(?: by (\d+))? MPI processor grid")
 _TASKS = re.compile(r"with (\d+) MPI tasks")
+
+
+def reference_log(text: str, keep_rows: int | None = None, timing: bool = True) -> str:
+    """A LAMMPS log for examples/*/reference: thermo blocks longer than 2 keep_rows cut to
+    their first and last keep_rows rows (None: all rows), and without the timing
+    breakdown of each run (the MPI task timing table to the neighbour counts) if not
+    ``timing``."""
+    out: list[str] = []
+    block: list[str] = []
+
+    def flush() -> None:
+        if keep_rows is not None and len(block) > 2 * keep_rows:
+            out.extend([*block[:keep_rows], f"... ({len(block) - 2 * keep_rows} thermo rows omitted) ...",
+                        *block[-keep_rows:]])
+        else:
+            out.extend(block)
+        block.clear()
+
+    skipping = False
+    for line in text.splitlines():
+        if not timing and line.startswith("MPI task timing breakdown"):
+            skipping = True
+        if skipping:
+            skipping = not line.startswith(("Total # of neighbors", "Neighbor list builds"))
+            continue
+        words = line.split()
+        if words and words[0].isdigit() and len(words) > 3:
+            block.append(line)
+        else:
+            flush()
+            out.append(line)
+    flush()
+    return "\n".join(out) + "\n"
+
+
+def slug(text: str) -> str:
+    """A file-name-safe form of a label ('DSPH (package defaults)' -> 'dsph-package-defaults')."""
+    return re.sub(r"[^A-Za-z0-9._]+", "-", text).strip("-").lower()
 
 
 def log_date(text: str) -> str:
@@ -41,7 +83,6 @@ def reference_log_name(log: str, name: str) -> str:
 
 def rename(paths: Iterable[str], git: bool = True) -> None:
     """Give reference logs named log.NAME.ref their LAMMPS name (git mv when git)."""
-    import subprocess
     for path in paths:
         base = os.path.basename(path)
         if not (base.startswith("log.") and base.endswith(".ref")):
@@ -58,9 +99,7 @@ def make_reference(deck: str, name: str, variables: dict[str, str], keep_rows: i
     """Run deck (in its folder, output into a temporary folder) and write its log, thermo
     blocks cut to keep_rows rows at each end, as DECK_DIR/reference/log.DATE.NAME.g++.N.
     Returns the path; raises RuntimeError if the run stopped."""
-    import tempfile
-
-    from .runs import reference_log, run_deck
+    from ..runs import run_deck
     with tempfile.TemporaryDirectory(prefix="dsph-ref-") as out:
         run = run_deck(deck, variables, out_dir=out, require=())
         if not run.completed:
@@ -74,20 +113,19 @@ def make_reference(deck: str, name: str, variables: dict[str, str], keep_rows: i
     return path
 
 
-if __name__ == "__main__":
-    import argparse
-    import glob
-    parser = argparse.ArgumentParser(prog="python -m lammps_dsph.reflogs",
-                                     description="rename examples/*/reference/log.NAME.ref as LAMMPS names logs, "
-                                                 "or (--make) run a deck and write its reference log")
+def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("paths", nargs="*", help="default: examples/*/reference/log.*.ref")
     parser.add_argument("--no-git", action="store_true", help="rename without git mv")
     parser.add_argument("--make", nargs=2, metavar=("DECK", "NAME"),
                         help="run DECK and write DECK_DIR/reference/log.DATE.NAME.g++.1")
     parser.add_argument("--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                         help="a deck variable for --make (repeatable)")
-    args = parser.parse_args()
+
+
+def job(args: argparse.Namespace) -> int:
+    """Rename the reference logs, or (--make) write one (python -m lammps_dsph reference-log)."""
     if args.make:
         print(make_reference(args.make[0], args.make[1], dict(args.var)))
     else:
         rename(args.paths or sorted(glob.glob("examples/*/reference/log.*.ref")), git=not args.no_git)
+    return 0

@@ -10,7 +10,7 @@ A run measures the plastic strain, the triaxiality and the position of the
 first atoms to fail (the run stops there), the bar's strain ln(L/L0), and the
 mean triaxiality of the interior atoms.
 
-    python -m lammps_dsph.jc_tension [--out examples/jc-tension]
+    python -m lammps_dsph jc-tension [--out examples/jc-tension]
 """
 
 from __future__ import annotations
@@ -21,10 +21,9 @@ import math
 import os
 import tempfile
 import time
-from collections.abc import Sequence
 
-from .result_line import ResultLine
-from .session import repo_root, run_lmp
+from ..result_line import ResultLine
+from ..session import repo_root, run_lmp
 
 
 def jc_failure_strain(D1: float, D2: float, D3: float, triaxiality: float) -> float:
@@ -73,13 +72,3 @@ def job(args: argparse.Namespace) -> int:
     with open(os.path.join(args.out, "results.json"), "w") as fh:
         json.dump({"runs": rows}, fh, indent=1)
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

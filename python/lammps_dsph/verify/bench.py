@@ -29,10 +29,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..runs import Run, run_deck
+from ..session import repo_root
 from .plots import pyplot
 from .progress import Progress
-from .runs import Run, run_deck
-from .session import repo_root
 
 TAIT, ULSPH = "sph/taitwater", "smd/ulsph (linear EOS + elastic)"
 FULL_DSPH = "sph/solid MG + JC, DSPH"
@@ -327,7 +327,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scaling-max", type=int, default=1_000_000, help="largest particle count of 'scaling'")
 
 
-def main(args: argparse.Namespace) -> int:
+def job(args: argparse.Namespace) -> int:
     names = args.sections.split(",")
     unknown = [n for n in names if n not in SECTIONS]
     if unknown:

@@ -19,7 +19,7 @@ mean fragment size is 1/N.  Without the delay (tau = 0) in closed form
 
 so that the size falls as r^(-m/(m+1)).
 
-    python -m lammps_dsph.fragments [--out examples/brittle-rod]
+    python -m lammps_dsph fragments [--out examples/brittle-rod]
 """
 
 from __future__ import annotations
@@ -35,10 +35,10 @@ from typing import TypedDict
 
 import numpy as np
 
-from .dumps import read_frame
+from ..dumps import read_frame
+from ..result_line import ResultLine
+from ..session import repo_root, run_lmp
 from .materials import Elastic
-from .result_line import ResultLine
-from .session import repo_root, run_lmp
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 
@@ -219,11 +219,6 @@ def job(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
 
 def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], path: str) -> None:
     import matplotlib
@@ -247,7 +242,3 @@ def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], p
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

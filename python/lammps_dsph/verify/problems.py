@@ -20,17 +20,18 @@ from functools import partial
 
 import numpy as np
 
-from . import schemes
+from .. import schemes
+from ..dumps import Frame
+from ..inprocess import Measured, Session, run_inprocess
+from ..runs import Run, run_deck
 from .bars import L_BAR, BarResult, run_bars
-from .dumps import Frame
 from .functiontests import ESTIMATES, analogue, paper_resolution
 from .machdyn import LABEL as PEER
 from .machdyn import ULSPH_VON_MISES, run_bars_ulsph, separating_deck
 from .materials import ELASTIC, STEEL, impact_interface
 from .progress import Progress
 from .riemann import State, sample, star_state
-from .runs import Measured, Run, Session, run_deck, run_inprocess, timed
-from .workprecision import Row, failed_row
+from .workprecision import Row, failed_row, timed
 
 # named schemes (examples/common/in.schemes) of the solid problems and of the shock tubes
 SCHEMES: tuple[str, ...] = ("sph", "cspm", "dsph_paper_interface", "dsph_contact", "dsph")

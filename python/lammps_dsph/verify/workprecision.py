@@ -4,15 +4,20 @@ Pareto fronts, tables, summaries and figures (lammps_dsph.report)."""
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+import statistics
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
 
+from ..runs import Run
 from .plots import pyplot
 
 FLOOR = 1e-16        # an error of exactly 0 is plotted at this value
 PEERS = ("smd/ulsph (MACHDYN)",)
+SHORT_RUN = 0.5      # s: runs whose time is below this are repeated by ``timed``
+REPEATS = 3
 
 
 @dataclass
@@ -191,3 +196,17 @@ def table(rows: Sequence[Row], spec: Problem) -> list[str]:
         lines.append(f"\nConvergence slope of the {error.replace('_', ' ')} error in the spacing: "
                      + ("; ".join(slopes) or "–") + ".")
     return lines
+
+
+R = TypeVar("R", bound=Run)
+
+
+def timed(make: Callable[[], R], short: float = SHORT_RUN, repeats: int = REPEATS) -> tuple[R, float, int]:
+    """Run once; if the run completed in less than ``short`` s, repeat it (up to
+    ``repeats`` runs in all) and keep the median time.  Returns the first run, the time
+    and the number of runs."""
+    run = make()
+    times = [run.time]
+    while run.completed and times[0] < short and len(times) < repeats:
+        times.append(make().time)
+    return run, statistics.median(times), len(times)

@@ -7,7 +7,7 @@ No viscosity and no external force, so the exact answer keeps the total energy a
 angular momentum; what a run measures is their relative drift: the largest |(E -
 E0)/E0| and |(L - L0)/L0| over the run, and the final ones.
 
-    python -m lammps_dsph.spinning_disk [--out examples/spinning-disk] [--quick]
+    python -m lammps_dsph spinning-disk [--out examples/spinning-disk] [--quick]
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..runs import Run, run_deck
+from ..session import repo_root
 from .plots import pyplot
-from .runs import Run, run_deck
-from .session import repo_root
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
 R_DISK = 0.01      # m, the deck's radius
@@ -151,13 +151,3 @@ def job(args: argparse.Namespace) -> int:
     os.makedirs(args.out, exist_ok=True)
     measure(args.out, quick=args.quick)
     return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -21,8 +21,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from .runs import run_deck
-from .session import repo_root
+from ..runs import run_deck
+from ..session import repo_root
 
 HISTORY = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U", "time", "vmax")
 NOISE_SPEED = 1.5e-14   # m/s, the largest speed of the deck's velocity create 1e-9 K

@@ -30,8 +30,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .dumps import read_dump
-from .session import run_lmp
+from ..dumps import read_dump
+from ..session import run_lmp
 
 RUN_STEPS = 4
 # per-atom quantities stored in a reference file: name -> dump columns
@@ -409,13 +409,3 @@ def job(args: argparse.Namespace) -> int:
                 print("  " + p)
             status |= bool(problems)
     return status
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m lammps_dsph.unittest", description=__doc__.splitlines()[0])
-    add_arguments(parser)
-    return job(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

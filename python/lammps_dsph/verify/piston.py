@@ -76,7 +76,7 @@ yield at the volumetric strain ``eps_e = Y/(2G)``:
     sigma_p = sigma_HEL - rho0 c0 (u_p - u_e),  wave speeds c_L and c0.
 
 Copper (rho0 8930 kg/m^3, c0 3940 m/s, G 45 GPa, Y 90 MPa) at u_p = 20 m/s:
-see ``examples/piston/README.md`` and ``python -m lammps_dsph.piston``.
+see ``examples/piston/README.md`` and ``python -m lammps_dsph piston --exact``.
 """
 
 from __future__ import annotations
@@ -340,6 +340,3 @@ def table(sol: PistonSolution) -> str:
                  f"{lin.c_plastic:.3f} m/s")
     return "\n".join(lines)
 
-
-if __name__ == "__main__":
-    print(table(solve()))

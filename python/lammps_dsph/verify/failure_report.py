@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from .session import repo_root
+from ..session import repo_root
 
 
 def _load(case: str) -> dict[str, Any] | None:

@@ -6,6 +6,7 @@ are sampled during the run, and the interface stress and velocity at t = T/4, T 
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
@@ -14,10 +15,12 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from . import schemes
+from .. import schemes
+from ..inprocess import Session, run_inprocess
+from ..runs import Run
+from ..session import repo_root
 from .materials import ELASTIC, finite_strain_interface, impact_interface
 from .plots import pyplot
-from .runs import Run, Session, run_inprocess
 
 L_BAR = 0.05  # bar length, m (examples/bars/in.bars)
 
@@ -276,3 +279,10 @@ def convergence_figure(results: Sequence[BarResult], path: str) -> None:
     axes[2].legend(fontsize=7)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def job(args: argparse.Namespace) -> int:
+    """python -m lammps_dsph bars"""
+    run_example(os.path.join(repo_root(), "examples", "bars"))
+    print("Figure: examples/bars/convergence.png   Metrics: examples/bars/results.json")
+    return 0

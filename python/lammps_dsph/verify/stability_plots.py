@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from .dumps import Frame
+from ..dumps import Frame
+from ..runs import Run
 from .plots import pyplot
-from .runs import Run
 from .stability import SCHEMES, Row, plate_period_theory, short_error, sim_time, title
 
 
@@ -201,7 +201,7 @@ def summary_figure(rows: Sequence[Row], path: pathlib.Path) -> None:
 
 def plate_convergence_figure(data: Mapping[str, Any], path: pathlib.Path) -> None:
     """Relative period error against the spacing, log-log, one line per scheme."""
-    from . import schemes
+    from .. import schemes
 
     table = schemes.load()
     plt = pyplot()

@@ -8,15 +8,17 @@ sph/interp with the exact field.  They return the Run with the measurement as it
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .dumps import Array
+from ..dumps import Array
+from ..inprocess import Measured, Session, run_inprocess
+from ..session import repo_root
 from .plots import pyplot
-from .runs import Measured, Session, run_inprocess
 
 ESTIMATES = ("sph", "cspm", "dsph")   # the columns of compute sph/interp, in order
 
@@ -219,3 +221,12 @@ def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
         fig.colorbar(im, ax=axes[row, :], label="|error| at particle 10")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def job(args: argparse.Namespace) -> int:
+    """python -m lammps_dsph function-tests"""
+    example = os.path.join(repo_root(), "examples", "function-tests")
+    run_example(example)
+    print(f"Figure: {os.path.join(example, 'function-tests.png')}")
+    print(f"Metrics: {os.path.join(example, 'results.json')}")
+    return 0
