@@ -1,23 +1,9 @@
-"""Dynamic fragmentation of a brittle rod (examples/brittle-rod): the model's
-predicted mean fragment size and the fragments of a run.
-
-Prediction (Grady 1981, survival statistics of a 1D body under uniform
-tension, with the flaws of the failure model): the rod is stretched at the
-strain rate r, its stress is sigma = M r t and the activation strain of the
-flaw model eps = sigma/E = r_a t (r_a = M r / E).  Flaws per unit length that
-activate below eps: n(eps) = k eps^m.  A fracture at time s relaxes the stress
-within c_L (t - s - tau) on either side of it (tau: the time its particle takes
-to fail, R_s/c_g of the model), and no flaw activates there.  A point is still
-unshielded at t with probability exp(-Phi(t)),
-
-    Phi(t) = int_0^t 2 c_L (t - s - tau)_+ dn(s),   dn = k m r_a^m s^(m-1) ds,
-
-and the fractures per unit length are N = int_0^inf exp(-Phi(s)) dn(s).  The
-mean fragment size is 1/N.  Without the delay (tau = 0) in closed form
-
-    N = m/(m+1) Gamma(m/(m+1)) (k r_a^m)^(1/(m+1)) ((m+1)/(2 c_L))^(m/(m+1)),
-
-so that the size falls as r^(-m/(m+1)).
+"""Dynamic fragmentation of a brittle rod (examples/brittle-rod): the fragments of a run
+against the mean fragment size that Grady's (1981) survival statistics predict for the
+flaws of the failure model (the derivation: examples/brittle-rod/README.md).  With the
+failure delay tau (the time a particle takes to fail) by quadrature; without it in
+closed form, N = m/(m+1) Gamma(m/(m+1)) (k r_a^m)^(1/(m+1)) ((m+1)/(2 c_L))^(m/(m+1))
+fractures per length, so that the size falls as r^(-m/(m+1)).
 
     python -m lammps_dsph fragments [--out examples/brittle-rod]
 """
@@ -28,17 +14,17 @@ import argparse
 import json
 import math
 import os
-import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TypedDict
+from typing import Any
 
 import numpy as np
 
-from ..dumps import read_frame
-from ..result_line import ResultLine
-from ..session import repo_root, run_lmp
+from ..dumps import Frame
+from ..runs import run_deck
+from .common import deck_path, example_dir, write_json
 from .materials import Elastic
+from .plots import pyplot
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 
@@ -104,10 +90,9 @@ class Fragments:
     failed: int
 
 
-def fragments_of(dump: str, dx: float) -> Fragments:
-    """Read the final dump (id, x0 = f_x0, x, vx, damage = c_solid[1], sxx) and cut the
-    rod at failed atoms."""
-    frame = read_frame(dump)
+def fragments_of(frame: Frame, dx: float) -> Fragments:
+    """Cut the rod of a final dump (id, x0 = f_x0, x, vx, damage = c_solid[1], sxx) at
+    its failed atoms."""
     damage = frame["c_solid[1]"][np.argsort(frame["f_x0"])]
     runs: list[int] = []
     current = 0
@@ -127,52 +112,32 @@ def fragments_of(dump: str, dx: float) -> Fragments:
                      failed=int(np.count_nonzero(damage >= 1.0)))
 
 
-class RodRun(TypedDict):
-    """One run of in.brittle-rod (run_rod): its fragments and the predicted mean size."""
-
-    rate: float
-    seed: int
-    cfl: float
-    dx: float
-    n: int
-    wall_s: float
-    count: int
-    failed: int
-    mean_size: float
-    interior_mean_size: float
-    sizes: list[float]
-    predicted_size: float
-    predicted_size_delay: float
-    delay: float
+# one run of in.brittle-rod (run_rod): its fragments and the predicted mean size
+RodRun = dict[str, Any]
 
 
 def run_rod(rate: float, seed: int = 1, workdir: str | None = None, **variables: object) -> RodRun:
     """One run of in.brittle-rod; the fragments and the prediction."""
-    import tempfile
-    deck = os.path.join(repo_root(), "examples", "brittle-rod", "in.brittle-rod")
-    work = workdir or tempfile.mkdtemp(prefix="brittle-")
-    out = os.path.join(work, f"out-{rate:g}-{seed}")
-    var: dict[str, object] = {"rate": rate, "seed": seed, "out": out}
-    var.update(variables)
-    t0 = time.perf_counter()
-    proc = run_lmp(deck, variables=var, cwd=work)
-    wall = time.perf_counter() - t0
-    res = ResultLine.of_process(proc, "BRITTLE_RESULT")
+    var: dict[str, object] = {"rate": rate, "seed": seed, **variables}
+    out = os.path.join(workdir, f"out-{rate:g}-{seed}") if workdir else None
+    run = run_deck(deck_path("brittle-rod"), var, out_dir=out, label=f"brittle rod {rate:g} {seed}")
+    res = run.result_line("BRITTLE_RESULT")
+    assert run.final is not None
     rod = Rod(k=res.number("k"), m=res.number("m"))
     dx = res.number("dx")
-    frag = fragments_of(os.path.join(out, "final.dump"), dx)
+    frag = fragments_of(run.final, dx)
     delay = res.number("h") / rod.c_grow
     n_closed = fractures_per_length_closed(rod, rate)
     n_delay = fractures_per_length(rod, rate, delay)
     return {"rate": rate, "seed": seed, "cfl": res.number("cfl"), "dx": dx, "n": res.integer("n"),
-            "wall_s": wall, "count": frag.count, "failed": frag.failed,
+            "wall_s": run.wall_time, "count": frag.count, "failed": frag.failed,
             "mean_size": frag.mean_size, "interior_mean_size": frag.interior_mean,
             "sizes": frag.sizes, "predicted_size": 1.0 / n_closed,
             "predicted_size_delay": 1.0 / n_delay, "delay": delay}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "brittle-rod"))
+    parser.add_argument("--out", default=str(example_dir("brittle-rod")))
     parser.add_argument("--seeds", type=int, default=4)
 
 
@@ -212,8 +177,7 @@ def job(args: argparse.Namespace) -> int:
     m = Rod().m
     summary: dict[str, object] = {**per_rate, "series": series, "size_ratio": hi["mean_size"] / lo["mean_size"],
                                   "size_ratio_predicted": 4.0 ** (-m / (m + 1.0))}
-    with open(os.path.join(args.out, "results.json"), "w") as fh:
-        json.dump({"summary": summary, "runs": rows}, fh, indent=1)
+    write_json(os.path.join(args.out, "results.json"), {"summary": summary, "runs": rows})
     _plot(rows, per_rate, os.path.join(args.out, "fragments.png"))
     print(json.dumps(summary, indent=1))
     return 0
@@ -221,9 +185,7 @@ def job(args: argparse.Namespace) -> int:
 
 
 def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 4))
     for rate, colour in ((1e3, "C0"), (4e3, "C1")):
         sizes = np.sort([s for r in rows if r["rate"] == rate for s in r["sizes"][1:-1]])[::-1] * 1e3

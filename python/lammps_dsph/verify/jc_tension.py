@@ -16,14 +16,11 @@ mean triaxiality of the interior atoms.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
-import tempfile
-import time
 
-from ..result_line import ResultLine
-from ..session import repo_root, run_lmp
+from ..runs import run_deck
+from .common import deck_path, example_dir, write_json
 
 
 def jc_failure_strain(D1: float, D2: float, D3: float, triaxiality: float) -> float:
@@ -33,25 +30,20 @@ def jc_failure_strain(D1: float, D2: float, D3: float, triaxiality: float) -> fl
 
 def run_bar(ny: int = 6, cfl: float = 0.3, workdir: str | None = None, nprocs: int = 1,
             **variables: object) -> dict[str, float]:
-    deck = os.path.join(repo_root(), "examples", "jc-tension", "in.jc-tension")
-    work = workdir or tempfile.mkdtemp(prefix="jc-")
-    var: dict[str, object] = {"ny": ny, "cfl": cfl}
-    var.update(variables)
-    t0 = time.perf_counter()
-    proc = run_lmp(deck, nprocs=nprocs, variables=var, cwd=work)
-    wall = time.perf_counter() - t0
-    r = ResultLine.of_process(proc, "JC_RESULT")
+    var: dict[str, object] = {"ny": ny, "cfl": cfl, **variables}
+    run = run_deck(deck_path("jc-tension"), var, out_dir=workdir, nprocs=nprocs, require=(), label=f"jc ny={ny}")
+    r = run.result_line("JC_RESULT")
     out = {k: r.number(k) for k in ("ny", "cfl", "rate", "D1", "D2", "D3", "epsf_exact", "nfailed", "epsp_fail",
                                     "triax_fail", "x_fail", "strain_bar", "triax", "epsp_inner")}
     out["epsf_at_measured_triaxiality"] = jc_failure_strain(out["D1"], out["D2"], out["D3"], out["triax_fail"])
     out["error"] = out["epsp_fail"] / jc_failure_strain(out["D1"], out["D2"], out["D3"], 1.0 / 3.0) - 1.0
-    out["wall_s"] = wall
+    out["wall_s"] = run.wall_time
     out["nprocs"] = nprocs
     return out
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "jc-tension"))
+    parser.add_argument("--out", default=str(example_dir("jc-tension")))
 
 
 def job(args: argparse.Namespace) -> int:
@@ -69,6 +61,5 @@ def job(args: argparse.Namespace) -> int:
               f"(eps_f(1/3) = {r['epsf_exact']:.4f}, {100*r['error']:+.1f} %; eps_f at the measured "
               f"triaxiality {r['triax_fail']:.3f}: {r['epsf_at_measured_triaxiality']:.4f})  bar strain "
               f"{r['strain_bar']:.4f}  {r['wall_s']:.0f} s")
-    with open(os.path.join(args.out, "results.json"), "w") as fh:
-        json.dump({"runs": rows}, fh, indent=1)
+    write_json(os.path.join(args.out, "results.json"), {"runs": rows})
     return 0

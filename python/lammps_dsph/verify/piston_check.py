@@ -19,32 +19,23 @@ against x at each resolution over the exact profiles) into --out.
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import os
 import pathlib
 import tempfile
-import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from .progress import Progress
-
-from ..result_line import ResultLine
-from ..session import repo_root, run_lmp
+from ..runs import run_deck
+from .common import deck_path, example_dir, write_json
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
 from .piston import table as exact_table
+from .plots import pyplot
+from .progress import Progress
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
 DEFAULT_VISC = "0.6 0.6 0.1"  # the deck's default viscosity
-
-
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "piston", "in.piston")
 
 
 @dataclass
@@ -236,25 +227,22 @@ def run_piston(n: int, scheme: str = "dsph", cfl: float = 0.3, join: str = "cont
     sol = sol or solve(COPPER, U_PISTON)
     run = PistonRun(n=n, scheme=scheme, cfl=cfl, join=join, visc=visc or DEFAULT_VISC, pairx=pairx,
                     extra_vars=dict(extra_vars or {}))
-    variables: dict[str, str] = {"n": str(n), "scheme": scheme, "cfl": str(cfl), "join": join, "out": "."}
+    variables: dict[str, str] = {"n": str(n), "scheme": scheme, "cfl": str(cfl), "join": join}
     if visc is not None:
         variables["visc"] = visc  # one argument: LAMMPS substitutes it as the text "a b eta"
     if pairx:
         variables["pairx"] = pairx
     variables.update(extra_vars or {})
     with tempfile.TemporaryDirectory(prefix="piston-") as tmp:
-        where = workdir or tmp
-        os.makedirs(where, exist_ok=True)
-        t0 = time.perf_counter()
-        proc = run_lmp(deck_path(), variables=variables, cwd=where, timeout=timeout)
-        run.wall_time = time.perf_counter() - t0
-        if proc.returncode != 0:
-            errors = [ln for ln in (proc.stdout + proc.stderr).splitlines() if "ERROR" in ln]
-            run.error = errors[0] if errors else f"lmp exited with {proc.returncode}"
+        out = run_deck(deck_path("piston"), variables, out_dir=workdir or tmp, require=("profile.txt",),
+                       label=run.label, timeout=timeout)
+        run.wall_time = out.wall_time
+        if not out.completed:
+            run.error = out.error
             return run
-        result = ResultLine.parse(proc.stdout, "PISTON_RESULT")
+        result = out.result_line("PISTON_RESULT")
         run.steps = result.integer("steps")
-        run.profile = read_profile(os.path.join(where, "profile.txt"))
+        run.profile = read_profile(os.path.join(out.out_dir, "profile.txt"))
         run.metrics = measure(run.profile, result.number("time"), sol)
     return run
 
@@ -312,9 +300,7 @@ def table(runs: Sequence[PistonRun], sol: PistonSolution) -> list[str]:
 def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str = "") -> None:
     """sigma_xx and u against x for each run over the exact profiles, and sigma_xx
     around the two fronts (the precursor) enlarged."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, (ax_s, ax_u, ax_z) = plt.subplots(3, 1, figsize=(8, 10))
     done = [(r, r.profile, r.metrics) for r in runs if r.profile is not None and r.metrics is not None]
@@ -347,21 +333,23 @@ def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str
     plt.close(fig)
 
 
-def _finite(obj: object) -> object:
-    """The object with NaN replaced by None (valid JSON)."""
-    if isinstance(obj, float):
-        return None if math.isnan(obj) else obj
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
-
-
 def costs(quick: bool) -> list[float]:
     """Estimated seconds of each run of the plan (for the report's progress line)."""
     return [0.00002 * float(str(spec["n"])) ** 2 / float(str(spec.get("cfl", 0.3))) * 0.3
             for runs in plan(quick).values() for spec in runs]
+
+
+def run_series(quick: bool, sol: PistonSolution, progress: Progress) -> dict[str, list[PistonRun]]:
+    """Every run of the plan, by series."""
+    series: dict[str, list[PistonRun]] = {}
+    for name, specs in plan(quick).items():
+        series[name] = []
+        for spec in specs:
+            progress.step(f"piston {name} {spec}")
+            run = run_piston(sol=sol, **spec)  # type: ignore[arg-type]
+            progress.note(f"{run.label}: {run.wall_time:.1f} s {run.error}")
+            series[name].append(run)
+    return series
 
 
 def piston_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str:
@@ -369,12 +357,7 @@ def piston_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str
     series and the variants against it, with the wall time of each run."""
     sol = solve(COPPER, U_PISTON)
     assert sol.hel is not None
-    series: dict[str, list[PistonRun]] = {}
-    for name, runs in plan(quick).items():
-        series[name] = []
-        for spec in runs:
-            progress.step(f"piston {name} {spec}")
-            series[name].append(run_piston(sol=sol, **spec))  # type: ignore[arg-type]
+    series = run_series(quick, sol, progress)
     figure(series["resolution"], sol, str(outdir / "piston.png"),
            title="copper piston at 20 m/s, 1D strain: DSPH (package defaults)")
     lines = ["## Elastic-plastic piston (exact, 1D strain)", "",
@@ -397,7 +380,7 @@ def piston_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="n = 100, 200 and two time steps only")
     parser.add_argument("--exact", action="store_true", help="print the exact answer (no run)")
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "piston"))
+    parser.add_argument("--out", default=str(example_dir("piston")))
 
 
 def job(args: argparse.Namespace) -> int:
@@ -408,23 +391,17 @@ def job(args: argparse.Namespace) -> int:
         return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    t_start = time.perf_counter()
-    series: dict[str, list[PistonRun]] = {}
-    for name, runs in plan(args.quick).items():
-        series[name] = []
-        for spec in runs:
-            run = run_piston(sol=sol, **spec)  # type: ignore[arg-type]
-            series[name].append(run)
-            print(f"{name:10s} {run.label:40s} {run.wall_time:6.1f} s {run.error}", flush=True)
+    progress = Progress("piston")
+    progress.plan(costs(args.quick))
+    series = run_series(args.quick, sol, progress)
     for name, done in series.items():
         if done:
             print(f"\n{name}:")
             print("\n".join(table(done, sol)))
-    results = {"exact": sol.summary(), "acoustic": asdict(acoustic(sol.material, sol.u_piston)),
-               "quick": args.quick, "elapsed_s": round(time.perf_counter() - t_start, 1),
-               "series": {k: [r.summary() for r in v] for k, v in series.items()}}
-    with open(out / "results.json", "w") as fh:
-        json.dump(_finite(results), fh, indent=1)
+    write_json(out / "results.json", {"exact": sol.summary(), "acoustic": asdict(acoustic(sol.material, sol.u_piston)),
+                                      "quick": args.quick, "elapsed_s": round(progress.elapsed(), 1),
+                                      "series": {k: [r.summary() for r in v] for k, v in series.items()}},
+               strict=True)
     figure(series["resolution"], sol, str(out / "piston.png"),
            title="copper piston at 20 m/s, 1D strain: DSPH (package defaults), cfl 0.3")
     print(f"\nwrote {out / 'results.json'} and {out / 'piston.png'}")

@@ -1,27 +1,7 @@
-"""Symmetric plate impact with a spall limit (examples/spall) against the
-acoustic answer (1D strain, linear acoustics, longitudinal speed c_L, rho0).
-
-Flat flyer (the plate impact): a flyer of thickness d at v onto a target 2d of
-the same material puts a square pulse of stress sigma0 = rho0 c_L v/2 and
-length 2d into the target; its reflection at the free rear face first puts the
-target in tension at the midplane, x = d, at t = 3d/c_L (for a pulse whose ends
-are ramps of width w, at d - (sigma_s/sigma0) w/2 from the free face), where a
-spall strength sigma_s < sigma0 is reached: the spall plane.  For this square
-pulse the pull-back is not a measurement: the spall signal reaches the free
-face exactly when the pulse's tail does (zero notch width in the sharp limit),
-so what a run shows of it depends on the shape of the smeared tail.
-
-Ramp flyer (-var profile ramp): the flyer's velocity falls linearly from v at
-its face to 0 at its rear, and the target receives a sharp front followed by a
-linear tail of length d.  On the tail the tension at a distance y from the free
-face is 2 sigma_peak y/d: sigma_s is first reached at y_s = d sigma_s /
-(2 sigma_peak), just after the peak is reflected, and when the spall signal
-from there reaches the free face, that face has slowed by exactly
-
-    du = 2 sigma_s / (rho0 c_L)      (sigma_s = rho0 c_L du / 2)
-
-whatever the peak (sigma_peak = rho0 c_L u_peak/2 from the free-face peak
-u_peak, which the smearing of the front lowers).
+"""Symmetric plate impact with a spall limit (examples/spall) against the acoustic
+answer (1D strain, linear acoustics): the flat flyer's first failure at t = 3 d/c_L and
+x = d, and the ramp flyer's spall strength from the free-surface pull-back,
+sigma_s = rho0 c_L du / 2 (the derivation: examples/spall/README.md).
 
     python -m lammps_dsph spall [--out examples/spall]
 """
@@ -29,74 +9,31 @@ u_peak, which the smearing of the front lowers).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import tempfile
-import time
 from collections.abc import Mapping, Sequence
-from typing import TypedDict
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..result_line import ResultLine
-from ..session import repo_root, run_lmp
+from ..runs import run_deck
+from .common import deck_path, example_dir, write_json
+from .plots import pyplot
 
 D_FLYER = 0.002  # must match examples/spall/in.spall
 
 
-class _SpallRunBase(TypedDict):
-    n: int
-    cfl: float
-    profile: str
-    criterion: str
-    limit: float
-    sigma_expected: float
-    du_expected: float
-    sigma0: float
-    t_first_failure: float
-    x_first_failure: float
-    y_first_failure: float
-    failed: int
-    wall_s: float
-
-
-class SpallRun(_SpallRunBase, total=False):
-    """The measurements of one run (measure_run); the keys of the flat or of the ramp
-    flyer, those measure_run adds after them, and the series job gives it."""
-
-    u_plateau: float  # flat
-    du_notch: float
-    t_notch: float
-    u_peak: float  # ramp
-    t_peak: float
-    u_min: float
-    t_min: float
-    t_signal: float
-    du: float
-    y_expected: float
-    sigma_pullback: float
-    band_min: float
-    band_max: float
-    hist: str
-    series: str
-
-
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "spall", "in.spall")
+# one run's measurements (measure_run): the keys of the flat or of the ramp flyer
+SpallRun = dict[str, Any]
 
 
 def _run(work: str, tag: str, variables: Mapping[str, object]) -> tuple[ResultLine, NDArray[np.float64], float]:
-    out = os.path.join(work, tag)
-    var = dict(variables)
-    var["out"] = out
-    t0 = time.perf_counter()
-    proc = run_lmp(deck_path(), variables=var, cwd=work)
-    wall = time.perf_counter() - t0
-    res = ResultLine.of_process(proc, "SPALL_RESULT")
-    hist = np.loadtxt(os.path.join(out, "freesurface.txt"))
-    return res, hist, wall
+    run = run_deck(deck_path("spall"), variables, out_dir=os.path.join(work, tag), label=f"spall {tag}",
+                   require=("freesurface.txt",))
+    return run.result_line("SPALL_RESULT"), np.loadtxt(os.path.join(work, tag, "freesurface.txt")), run.wall_time
 
 
 def measure_run(n: int, cfl: float, limit: float = 400e6, criterion: str = "principal", v: float = 100.0,
@@ -140,7 +77,7 @@ def measure_run(n: int, cfl: float, limit: float = 400e6, criterion: str = "prin
         out.update({"u_peak": u_peak, "t_peak": float(t[j0]), "u_min": float(u[j]), "t_min": float(t[j]),
                     "t_signal": t_signal, "du": du,
                     "y_expected": sigma_s / (rho0 * cL * u_peak)})
-    out["sigma_pullback"] = rho0 * cL * out.get("du", out.get("du_notch", 0.0)) / 2.0
+    out["sigma_pullback"] = rho0 * cL * (out["du"] if "du" in out else out["du_notch"]) / 2.0
     dump = os.path.join(work, tag, "final.dump")
     data = np.loadtxt(dump, skiprows=9)
     xf = data[(data[:, 1] == 2) & (data[:, 5] >= 1.0), 2] / d
@@ -156,7 +93,7 @@ def _in_series(run: SpallRun, series: str) -> SpallRun:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "spall"))
+    parser.add_argument("--out", default=str(example_dir("spall")))
 
 
 def job(args: argparse.Namespace) -> int:
@@ -184,18 +121,15 @@ def job(args: argparse.Namespace) -> int:
     _plot(rows, os.path.join(args.out, "spall.png"))
     for r in rows:
         r.pop("hist", None)
-    with open(os.path.join(args.out, "results.json"), "w") as fh:
-        json.dump({"exact": {"flat": {"t_first_failure": 3.0, "x_first_failure": 1.0},
-                             "ramp": {"sigma_s": 400e6, "du": rows[0]["du_expected"]}},
-                   "runs": rows}, fh, indent=1)
+    write_json(os.path.join(args.out, "results.json"),
+               {"exact": {"flat": {"t_first_failure": 3.0, "x_first_failure": 1.0},
+                          "ramp": {"sigma_s": 400e6, "du": rows[0]["du_expected"]}}, "runs": rows})
     return 0
 
 
 
 def _plot(rows: Sequence[SpallRun], path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, ax = plt.subplots(1, 3, figsize=(14, 4))
     for r in rows:
         if r["series"] != "resolution":

@@ -21,7 +21,6 @@ import argparse
 import datetime
 import os
 import re
-import subprocess
 import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -31,7 +30,7 @@ import numpy as np
 import yaml
 
 from ..dumps import read_dump
-from ..session import run_lmp
+from ..runs import Run, run_deck
 
 RUN_STEPS = 4
 # per-atom quantities stored in a reference file: name -> dump columns
@@ -171,21 +170,19 @@ def _measure_lines() -> list[str]:
     return ["compute dsph_pa all property/atom drho desph", "thermo_style custom step pe", "thermo 0"]
 
 
-def _run(deck: list[str], workdir: str, name: str, nprocs: int = 1,
-         extra: Sequence[str] = ()) -> subprocess.CompletedProcess[str]:
+def _run(deck: list[str], workdir: str, name: str, nprocs: int = 1, extra: Sequence[str] = ()) -> Run:
     path = os.path.join(workdir, name)
     with open(path, "w") as fh:
         fh.write("\n".join(deck) + "\n")
-    proc = run_lmp(path, nprocs=nprocs, cwd=workdir, timeout=300, extra=extra)
-    if proc.returncode != 0:
-        errors = [x for x in (proc.stdout + proc.stderr).splitlines() if "ERROR" in x]
-        raise RuntimeError(f"{name} failed: {errors[:2] or proc.stdout[-1500:]}")
-    return proc
+    run = run_deck(path, out_dir=workdir, nprocs=nprocs, timeout=300, args=extra, require=(), label=name)
+    if not run.completed:
+        raise RuntimeError(f"{name} failed: {run.error}")
+    return run
 
 
-def _globals(procs: Iterable[subprocess.CompletedProcess[str]], tag: str) -> np.ndarray | None:
-    for proc in procs:
-        found = [x for x in proc.stdout.splitlines() if x.startswith(f"GLOBAL_{tag} ")]
+def _globals(runs: Iterable[Run], tag: str) -> np.ndarray | None:
+    for run in runs:
+        found = [x for x in run.text.splitlines() if x.startswith(f"GLOBAL_{tag} ")]
         if found:
             return np.array([float(v) for v in found[-1].split()[1:]])
     return None
