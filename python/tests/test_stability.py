@@ -9,23 +9,25 @@ import pathlib
 import numpy as np
 import pytest
 
-from lammps_dsph.verify import stability as st
+from lammps_dsph.verify import stability_cases as st
+from lammps_dsph.verify import stability_measures as sm
+from lammps_dsph.verify.common import Variant
 from lammps_dsph.runs import Run
 
 
 def _run(tmp_path: pathlib.Path, case: str, scheme: str, **variables: str) -> Run:
-    variant = st.Variant(case, "test", scheme, tuple(sorted(variables.items())))
-    return st.run_variant(st.CASES[case], variant, tmp_path / variant.name, timeout=300)
+    variant = Variant("test", scheme, variables=dict(sorted(variables.items())))
+    return st.run_variant(st.CASES[case], variant, tmp_path / st.run_name(variant), timeout=300)
 
 
 def test_plate_period_theory_is_the_papers_value():
     # Gray, Monaghan & Swift (2001): 0.254 s for L 0.2 m, H 0.02 m, E 2 MPa, nu 0.3975
-    assert st.plate_period_theory() == pytest.approx(0.254, abs=5e-4)
+    assert sm.plate_period_theory() == pytest.approx(0.254, abs=5e-4)
 
 
 def test_zero_crossing_period_of_a_sine():
     t = np.linspace(0.0, 0.4, 4001)
-    assert st.oscillation_period(t, 0.01 * np.sin(2 * np.pi * t / 0.254)) == pytest.approx(0.254, rel=1e-3)
+    assert sm.oscillation_period(t, 0.01 * np.sin(2 * np.pi * t / 0.254)) == pytest.approx(0.254, rel=1e-3)
 
 
 @pytest.mark.slow
@@ -39,7 +41,7 @@ def test_oscillating_plate_period_coarse_sph(tmp_path):
     assert run.completed, run.error
     m = st.plate_metrics(run)
     assert -0.05 < m["period_rel_error"] < 0.30, m
-    assert abs(st.table_row(run)["energy_drift"]) < 1e-4
+    assert abs(sm.table_row(run)["energy_drift"]) < 1e-4
     assert m["min_nn_spacing_ratio"] > 0.5 and m["max_nn_spacing_ratio"] < 1.5
 
 
@@ -52,8 +54,8 @@ def test_rubber_rings_artificial_stress_removes_clumping(tmp_path):
     art = _run(tmp_path, "rubber-rings", "sph_contact", dx="0.002", tend="0.003",
                astress="artificial_stress 0.3 4 0.002", every="1")
     assert plain.completed and art.completed, (plain.error, art.error)
-    lo_plain, _ = st.spacing_ratios(plain.final, 0.002)
-    lo_art, hi_art = st.spacing_ratios(art.final, 0.002)
+    lo_plain, _ = sm.spacing_ratios(plain.final, 0.002)
+    lo_art, hi_art = sm.spacing_ratios(art.final, 0.002)
     assert lo_plain < 0.3, lo_plain
     assert lo_art > 0.45, lo_art
     assert hi_art < 1.5
@@ -71,7 +73,7 @@ def test_steel_onto_water_dsph_pressure_near_acoustic(tmp_path, hfac, jitter):
     m = st.stiff_metrics(run)
     ratio = m["max_water_pressure_Pa"] / m["acoustic_interface_pressure_Pa"]
     assert 0.8 < ratio < 3.0, ratio
-    row = st.table_row(run)
+    row = sm.table_row(run)
     assert abs(row["energy_drift"]) < 5e-5 and row["min_rho_rel"] > 0.9    # measured 6e-6 / 2.3e-5
 
 
@@ -83,7 +85,7 @@ def test_whipple_sph_2d_coarse_debris_cloud(tmp_path):
     m = st.whipple_metrics(run)
     assert 0.9 < m["front_velocity_over_impact"] < 1.1, m
     assert m["cloud_length_m"] > 0.03 and m["cloud_width_m"] > 0.02
-    assert abs(st.table_row(run)["energy_drift"]) < 1e-3
+    assert abs(sm.table_row(run)["energy_drift"]) < 1e-3
 
 
 @pytest.mark.slow
@@ -113,7 +115,7 @@ def test_amin_keeps_the_dsph_whipple_run_stable(tmp_path):
     run = _run(tmp_path, "whipple-shield", "dsph", dx="0.0005", every="1", dtmin="1e-11",
                pairx="amin 0.4")
     assert run.completed, run.error
-    assert abs(st.table_row(run)["energy_drift"]) < 1e-3
+    assert abs(sm.table_row(run)["energy_drift"]) < 1e-3
 
 
 # (the Whipple shield with density_correction trace completed while the forces saw
@@ -130,7 +132,7 @@ def test_trace_density_correction_keeps_dsph_stable(tmp_path, case, variables):
     # complete; measured energy errors 1.9e-4 (Whipple) and 8.4e-4 (rings at step 1000)
     run = _run(tmp_path, case, "dsph_trace", **variables)
     assert run.completed, run.error
-    assert abs(st.table_row(run)["energy_drift"]) < 3e-3
+    assert abs(sm.table_row(run)["energy_drift"]) < 3e-3
 
 
 @pytest.mark.slow
@@ -148,14 +150,14 @@ def test_corrected_momentum_keeps_dsph_stable(tmp_path, case, variables):
     # 7.6e-6 (plate, 0.4 s), 6.9e-4 (rings, 12 ms), 1.2e-4 (Whipple, 8 us after contact).
     run = _run(tmp_path, case, "dsph", **variables)
     assert run.completed, run.error
-    row = st.table_row(run)
+    row = sm.table_row(run)
     assert abs(row["energy_drift"]) < 5e-3, row
     assert row["min_rho_rel"] > 0.5, row
     if case == "oscillating-plate":
         # the period of the first mode against plate theory (0.2541 s), within the
         # coarse resolution's error (5 particles across; SPH with artificial stress +26 %)
         period = st.plate_metrics(run)["period_s"]
-        assert abs(period / st.plate_period_theory() - 1.0) < 0.35, period
+        assert abs(period / sm.plate_period_theory() - 1.0) < 0.35, period
     if case == "rubber-rings":
         # the rings bounce: the left ring moves back (its approach velocity is +6.95 m/s)
         assert st.rings_metrics(run)["ring1_velocity_end"] < 0.0
@@ -171,7 +173,7 @@ def test_default_with_hourglass_and_artificial_stress_keeps_the_1mm_rings_whole_
     run = _run(tmp_path, "rubber-rings", "dsph", dx="0.001", tend="0.012",
                astress=f"artificial_stress {st.STRONG_ASTRESS:g} 4 0.001", pairx=st.HOURGLASS, every="20")
     assert run.completed, run.error
-    assert abs(st.table_row(run)["energy_drift"]) < 1e-2
+    assert abs(sm.table_row(run)["energy_drift"]) < 1e-2
     metrics = st.rings_metrics(run)
     assert metrics["closed_rings_min"] == 2, metrics
     assert metrics["ring1_velocity_end"] < -4.0, metrics
@@ -184,11 +186,11 @@ def test_closed_ring_test_tells_a_ring_from_a_cracked_one():
     x, y = [a.ravel() for a in np.meshgrid(g, g)]
     r = np.hypot(x, y)
     ring = (r >= 10.0) & (r <= 15.0)
-    assert st.encloses_its_centre(x[ring], y[ring], 1.2)
+    assert sm.encloses_its_centre(x[ring], y[ring], 1.2)
     slot = ring & ~((np.abs(y) < 1.5) & (x > 0))
-    assert not st.encloses_its_centre(x[slot], y[slot], 1.2)
+    assert not sm.encloses_its_centre(x[slot], y[slot], 1.2)
     # a disordered (jittered by 0.2) or stretched (by 1.15 in y) ring stays closed
     rng = np.random.default_rng(7)
-    assert st.encloses_its_centre(x[ring] + rng.uniform(-0.2, 0.2, ring.sum()),
+    assert sm.encloses_its_centre(x[ring] + rng.uniform(-0.2, 0.2, ring.sum()),
                                   y[ring] + rng.uniform(-0.2, 0.2, ring.sum()), 1.2)
-    assert st.encloses_its_centre(x[ring], 1.15 * y[ring], 1.2)
+    assert sm.encloses_its_centre(x[ring], 1.15 * y[ring], 1.2)

@@ -4,10 +4,10 @@ Every case is a deck under ``examples/<case>/in.<case>`` that writes, into
 ``-var out DIR``, ``history.txt`` (fix ave/time: step, dt, energy error of compute
 sph/solid/conservation, min rho/rho0, number of atoms on the correction-matrix
 fallback, K, U, then case columns), ``final.dump`` and, for some cases,
-``frames.dump``.  This module sets the variables of each case x variant x scheme,
-runs the deck (runs.run_deck, one run at a time) and tabulates; the figures are in
-lammps_dsph.stability_plots.  A run that stops with an ERROR (or times out) is a row
-of the table, not an exception.
+``frames.dump``.  This module runs each case x variant x scheme (the cases:
+lammps_dsph.verify.stability_cases, one run at a time) and tabulates; the figures are
+in lammps_dsph.verify.stability_plots.  A run that stops with an ERROR (or times out)
+is a row of the table, not an exception.
 
     python -m lammps_dsph stability [--quick] [--out DIR]      # DIR/stability.md
     python -m lammps_dsph stability --examples                 # full profile; writes
@@ -18,473 +18,31 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import pathlib
-import re
 import tempfile
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 
 import numpy as np
 
 from .. import schemes
-from ..dumps import Frame
-from ..runs import Run, run_deck
-from ..session import repo_root
+from ..runs import Run
+from .common import Variant, example_dir, write_json
 from .progress import Progress
 from .reflogs import reference_log, reference_log_name, slug
-
-BASE_COLUMNS = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U")
-
-# the schemes of the table (names of examples/common/in.schemes)
-SCHEMES: tuple[str, ...] = ("sph_contact", "dsph_contact", "dsph_trace", "dsph_mcorr", "dsph")
-
-Metrics = dict[str, object]
-
-
-def examples_dir() -> pathlib.Path:
-    return pathlib.Path(repo_root()) / "examples"
-
-
-def scheme_label(run: Run) -> str:
-    return schemes.load().label(run.scheme)
-
-
-def title(run: Run) -> str:
-    """'<variant>, <scheme label>': the run's name in tables, figures and results.json."""
-    return f"{run.label}, {scheme_label(run)}"
-
-
-# ------------------------------------------------------------------ physics helpers
-
-
-def plate_period_theory(length: float = 0.2, thickness: float = 0.02, rho: float = 1000.0,
-                        young: float = 2.0e6, poisson: float = 0.3975, kl: float = 1.875) -> float:
-    """First-mode period of a clamped-free plate (Euler-Bernoulli, plate modulus
-    E/(1-nu^2)): omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)), k L = 1.875
-    (Gray, Monaghan & Swift 2001, Section 6.1: 0.254 s for their plate)."""
-    k = kl / length
-    omega2 = young * thickness ** 2 * k ** 4 / (12.0 * rho * (1.0 - poisson ** 2))
-    return 2.0 * math.pi / math.sqrt(omega2)
-
-
-def zero_crossings(t: np.ndarray, y: np.ndarray, t_after: float = 0.0) -> list[tuple[float, int]]:
-    """Times (linear interpolation) and directions (+1 up, -1 down) where y changes sign, t > t_after."""
-    out: list[tuple[float, int]] = []
-    for k in range(len(y) - 1):
-        if t[k] <= t_after:
-            continue
-        if (y[k] < 0.0 <= y[k + 1]) or (y[k] > 0.0 >= y[k + 1]):
-            frac = y[k] / (y[k] - y[k + 1])
-            out.append((float(t[k] + frac * (t[k + 1] - t[k])), 1 if y[k + 1] > y[k] else -1))
-    return out
-
-
-def oscillation_period(t: np.ndarray, y: np.ndarray) -> float:
-    """Period of y(t) that starts at y = 0 moving up: time of the first upward zero
-    crossing after the first downward one (one full cycle); nan if not reached."""
-    crossings = zero_crossings(t, y, t_after=float(t[min(5, len(t) - 1)]))
-    downs = [c for c, d in crossings if d < 0]
-    ups = [c for c, d in crossings if d > 0 and downs and c > downs[0]]
-    return ups[0] if ups else float("nan")
-
-
-def nearest_neighbour_distances(x: np.ndarray, y: np.ndarray, z: np.ndarray | None = None,
-                                chunk: int = 2048) -> np.ndarray:
-    """Distance from each particle to its nearest other particle (brute force, chunked)."""
-    pts = np.stack([x, y] + ([z] if z is not None else []), axis=1)
-    out = np.empty(len(pts))
-    for s in range(0, len(pts), chunk):
-        d2 = np.sum((pts[s:s + chunk, None, :] - pts[None, :, :]) ** 2, axis=2)
-        idx = np.arange(s, min(s + chunk, len(pts)))
-        d2[idx - s, idx] = np.inf
-        out[s:s + chunk] = np.sqrt(np.min(d2, axis=1))
-    return out
-
-
-def spacing_ratios(frame: Frame, dx: float) -> tuple[float, float]:
-    """(min, max) over particles of the nearest-neighbour distance within the same
-    type, in units of the initial spacing: < 0.5 means clumping (tensile
-    instability), > 1.5 an opening (a particle torn off its body)."""
-    lo, hi = np.inf, 0.0
-    for t in np.unique(frame["type"]):
-        sel = frame["type"] == t
-        if np.count_nonzero(sel) < 2:
-            continue
-        d = nearest_neighbour_distances(frame["x"][sel], frame["y"][sel]) / dx
-        lo, hi = min(lo, float(np.min(d))), max(hi, float(np.max(d)))
-    return float(lo), hi
-
-
-def encloses_its_centre(x: np.ndarray, y: np.ndarray, cell: float) -> bool:
-    """True when the particles of a ring-shaped body still close around their centroid:
-    on a grid of the given cell size, the empty cell of the centroid is not reached
-    from outside through 4-connected empty cells.  A ring cracked through its wall (an
-    opening wider than about a cell) is open, whatever its nearest-neighbour spacing."""
-    if len(x) < 3:
-        return False
-    ix = np.floor((x - x.min()) / cell).astype(int) + 1
-    iy = np.floor((y - y.min()) / cell).astype(int) + 1
-    full = np.zeros((ix.max() + 2, iy.max() + 2), dtype=bool)
-    full[ix, iy] = True
-    cx = int(np.floor((x.mean() - x.min()) / cell)) + 1
-    cy = int(np.floor((y.mean() - y.min()) / cell)) + 1
-    if full[cx, cy]:
-        return False
-    outside = np.zeros_like(full)
-    stack = [(0, 0)]
-    outside[0, 0] = True
-    nx, ny = full.shape
-    while stack:
-        i, j = stack.pop()
-        for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
-            if 0 <= a < nx and 0 <= b < ny and not full[a, b] and not outside[a, b]:
-                outside[a, b] = True
-                stack.append((a, b))
-    return not bool(outside[cx, cy])
-
-
-def closed_rings(frame: Frame, dx: float) -> int:
-    """How many of the frame's bodies (atom types) close around their centroid
-    (encloses_its_centre, cell 1.2 dx)."""
-    return sum(encloses_its_centre(frame["x"][frame["type"] == t], frame["y"][frame["type"] == t], 1.2 * dx)
-               for t in np.unique(frame["type"]))
-
-
-def sim_time(run: Run) -> np.ndarray:
-    """Simulated time at each history row (the sum of the time steps before it)."""
-    return np.cumsum(np.concatenate([[0.0], run.history["dt"][:-1]]))
-
-
-# ------------------------------------------------------------------ variants and runs
-
-
-@dataclass(frozen=True)
-class Variant:
-    """One run of a case deck: the case variant label, the scheme and the deck variables."""
-
-    case: str
-    label: str
-    scheme: str
-    variables: tuple[tuple[str, str], ...]
-
-    @property
-    def name(self) -> str:
-        return f"{slug(self.label)}.{self.scheme}"
-
-    def deck_variables(self) -> dict[str, str]:
-        return {**dict(self.variables), "scheme": self.scheme}
-
-
-def short_error(error: str) -> str:
-    """The ERROR line without the source location and the generic advice."""
-    text = error.replace("ERROR on proc 0:", "ERROR:")
-    for cut in (" (src/", "; the run is unstable", ": the run is unstable", "Abort("):
-        if cut in text:
-            text = text.split(cut)[0]
-    return re.sub(r"(-?\d+\.\d{3})\d+", r"\1", text).strip()
-
-
-def stop_step(row: Metrics) -> str:
-    """The step named in the ERROR, else the last step of the history."""
-    found = re.search(r"step (\d+)", str(row.get("error", "")))
-    return found.group(1) if found else str(row.get("steps", "?"))
-
-
-def stop_kind(error: str) -> str:
-    """Which guard rail stopped a run."""
-    if "fell below dtmin" in error:
-        return "time step below dtmin"
-    if "rhomin" in error:
-        return "density below rhomin"
-    if "more than h" in error or "moved" in error:
-        return "atom moved more than h"
-    if "not finite" in error or "nan" in error.lower():
-        return "non-finite state"
-    return error[:60] or "unknown"
-
-
-def table_row(run: Run) -> Metrics:
-    """The common metrics of the table: status, energy drift, min rho/rho0, fallbacks, dt range."""
-    h = run.history
-    row: Metrics = {"completed": run.completed, "wall_time_s": round(run.wall_time, 2)}
-    if not run.completed:
-        row["error"] = short_error(run.error)
-    if h and "energy_error" in h:
-        finite = np.isfinite(h["energy_error"])
-        row["steps"] = int(h["step"][-1])
-        row["energy_drift"] = float(h["energy_error"][finite][-1]) if finite.any() else float("nan")
-        row["max_abs_energy_error"] = float(np.max(np.abs(h["energy_error"][finite]))) if finite.any() else float("nan")
-        row["min_rho_rel"] = float(np.nanmin(h["min_rho_rel"]))
-        row["max_fallbacks"] = int(np.nanmax(h["n_fallback"]))
-        row["dt_min"] = float(np.nanmin(h["dt"]))
-        row["dt_max"] = float(np.nanmax(h["dt"]))
-    return row
-
-
-@dataclass
-class Case:
-    name: str
-    title: str
-    extra_columns: tuple[str, ...]
-    variants: Callable[[bool], list[Variant]]
-    metrics: Callable[[Run], Metrics]
-    seconds: tuple[float, float]   # expected seconds per run (quick, full), for the time left
-    timeout: float = 900.0
-    results: str = "results.json"  # the file of the example folder the table's runs go to
-    energy_conserved: bool = True  # False: K + sum m e is not conserved (external work, U unused)
-
-    @property
-    def deck(self) -> pathlib.Path:
-        return examples_dir() / self.name / f"in.{self.name}"
-
-    @property
-    def figure(self) -> str:
-        """The figure's file in the example folder: <case>.png, or named as the results file."""
-        return f"{self.name}.png" if self.results == "results.json" else self.results.replace(".json", ".png")
-
-
-def run_variant(case: Case, variant: Variant, out_dir: pathlib.Path, timeout: float | None = None) -> Run:
-    """One variant of a case; a stopped, crashed or timed-out run is reported in the Run."""
-    return run_deck(case.deck, variant.deck_variables(), out_dir=out_dir, label=variant.label,
-                    history=BASE_COLUMNS + case.extra_columns, timeout=timeout or case.timeout)
-
-
-def _variants(case: str, labels: dict[str, dict[str, str]], common: dict[str, str]) -> list[Variant]:
-    return [Variant(case, label, scheme, tuple(sorted({**common, **lv}.items())))
-            for label, lv in labels.items() for scheme in SCHEMES]
-
-
-# -- oscillating plate and rubber rings: without and with artificial stress
-
-
-HOURGLASS = "hourglass 0.5"
-HOURGLASS_SCHEMES = ("dsph",)
-# epsilon of the artificial stress that keeps the 1 mm rubber rings whole with the
-# corrected force and the hourglass term (0.3, Gray et al.'s value for SPH, does not;
-# examples/rubber-rings/README.md)
-STRONG_ASTRESS = 1.0
-
-
-def _astress_variants(case: str, dx: float, tend: str) -> list[Variant]:
-    """The case without and with artificial stress (epsilon 0.3, n 4, dp = dx); for the
-    default scheme also with the hourglass viscosity (pair_style keyword hourglass), and
-    with it and the artificial stress of epsilon STRONG_ASTRESS."""
-    common = {"dx": str(dx), "tend": tend, "every": "1"}
-    labels = {"no artificial stress": {"astress": ""},
-              "artificial stress": {"astress": f"artificial_stress 0.3 4 {dx}"}}
-    runs = _variants(case, labels, common)
-    damped = {f"{label}, {HOURGLASS}": {**lv, "pairx": HOURGLASS} for label, lv in labels.items()}
-    damped[f"artificial stress {STRONG_ASTRESS:g}, {HOURGLASS}"] = {
-        "astress": f"artificial_stress {STRONG_ASTRESS:g} 4 {dx}", "pairx": HOURGLASS}
-    runs += [v for v in _variants(case, damped, common) if v.scheme in HOURGLASS_SCHEMES]
-    return runs
-
-
-def plate_variants(quick: bool) -> list[Variant]:
-    return _astress_variants("oscillating-plate", 0.004 if quick else 0.002, "0.4")
-
-
-def _frame_spacing(run: Run, dx: float) -> tuple[float, float]:
-    frames = run.frames + ([run.final] if run.final is not None else [])
-    if not frames:
-        return float("nan"), float("nan")
-    ratios = [spacing_ratios(f, dx) for f in frames]
-    return min(r[0] for r in ratios), max(r[1] for r in ratios)
-
-
-def _spacing_metrics(run: Run, out: Metrics) -> Metrics:
-    lo, hi = _frame_spacing(run, float(run.variables["dx"]))
-    out["min_nn_spacing_ratio"], out["max_nn_spacing_ratio"] = lo, hi
-    out["clumping_or_fracture"] = bool(lo < 0.5 or hi > 1.5) if np.isfinite(lo) else None
-    return out
-
-
-def plate_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
-    theory = plate_period_theory()
-    out["period_theory_s"] = theory
-    if run.history and "ytip" in run.history:
-        period = oscillation_period(sim_time(run), run.history["ytip"])
-        out["period_s"] = period
-        out["period_rel_error"] = (period - theory) / theory if np.isfinite(period) else float("nan")
-        out["max_tip_displacement_m"] = float(np.nanmax(np.abs(run.history["ytip"])))
-    return _spacing_metrics(run, out)
-
-
-def rings_variants(quick: bool) -> list[Variant]:
-    return _astress_variants("rubber-rings", 0.002 if quick else 0.001, "0.012")
-
-
-def rings_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
-    if run.history and "v_ring1" in run.history:
-        out["ring1_velocity_start"] = float(run.history["v_ring1"][0])
-        out["ring1_velocity_end"] = float(run.history["v_ring1"][-1])
-    frames = run.frames + ([run.final] if run.final is not None else [])
-    if frames:
-        # the fewest rings still closed around their centre in any frame (2: both whole)
-        out["closed_rings_min"] = min(closed_rings(f, float(run.variables["dx"])) for f in frames)
-    return _spacing_metrics(run, out)
-
-
-# -- stiff contrast
-
-
-def stiff_variants(quick: bool) -> list[Variant]:
-    if quick:
-        common = {"dx": "0.002", "nsx": "5", "nsy": "5", "nwx": "30", "nwy": "15", "every": "1"}
-    else:
-        common = {"dx": "0.001", "every": "1"}
-    labels = {"h = 1.2 dx": {"hfac": "1.2"}, "h = 2.0 dx": {"hfac": "2.0"}, "h = 1.0 dx": {"hfac": "1.0"},
-              "h = 1.2 dx, random 0.2 dx": {"hfac": "1.2", "jitter": "0.2"}}
-    return _variants("stiff-contrast", labels, common)
-
-
-def stiff_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
-    h = run.history
-    if h and "v_steel" in h:
-        out["steel_velocity_end"] = float(h["v_steel"][-1])
-        out["steel_lowest_y_end_m"] = float(h["y_steel"][-1])
-        out["max_water_pressure_Pa"] = float(np.nanmax(h["p_water_max"]))
-    # 1D acoustic estimate of the impact pressure: Z_s Z_w v / (Z_s + Z_w) (shock speeds ignored)
-    zs, zw = 7830 * 4570.0, 1000 * 1480.0
-    out["acoustic_interface_pressure_Pa"] = zs * zw * 200.0 / (zs + zw)
-    return out
-
-
-# -- Whipple shield
-
-WHIPPLE_V = 6700.0
-WHIPPLE_FAILURE = "failure johnson-cook -0.77 1.45 -0.47 0.0 1.6"
-WHIPPLE_FAILURE_SCHEMES = ("sph_contact", "dsph")
-
-
-def whipple_variants(quick: bool) -> list[Variant]:
-    labels = {"2D plane strain": {"dim": "2", "dx": "0.0005" if quick else "0.0002"}}
-    if not quick:
-        labels["3D coarse"] = {"dim": "3", "dx": "0.0008", "W": "0.03"}
-    runs = _variants("whipple-shield", labels, {"every": "1"})
-    # the same shots with Johnson-Cook ductile failure of both bodies (6061-T6), for the
-    # debris cloud with and without failure: SPH and the default only
-    failed = {f"{label}, JC failure": {**lv, "failure": WHIPPLE_FAILURE} for label, lv in labels.items()}
-    runs += [v for v in _variants("whipple-shield", failed, {"every": "1"})
-             if v.scheme in WHIPPLE_FAILURE_SCHEMES]
-    return runs
-
-
-def whipple_metrics(run: Run) -> Metrics:
-    """Debris cloud behind the plate: particles with x > t (the plate's rear face);
-    length = max x - t, width = the extent in y; the front speed = max vx."""
-    out: Metrics = {}
-    f = run.final
-    if f is None:
-        return out
-    thick = float(run.variables.get("t", 0.0022))
-    behind = f["x"] > thick
-    if not behind.any():
-        return out
-    length = float(np.max(f["x"][behind]) - thick)
-    width = float(np.max(f["y"][behind]) - np.min(f["y"][behind]))
-    out["cloud_length_m"] = length
-    out["cloud_width_m"] = width
-    out["cloud_length_over_width"] = length / width
-    out["front_velocity_over_impact"] = float(np.max(f["vx"][behind]) / WHIPPLE_V)
-    out["n_particles_in_cloud"] = int(np.count_nonzero(behind))
-    out["time_s"] = float(np.sum(run.history["dt"][:-1])) if run.history else float("nan")
-    return out
-
-
-# -- degenerate configurations
-
-DEGENERATE = ("isolated", "row", "farside", "atrest", "images")
-
-
-def degenerate_variants(quick: bool) -> list[Variant]:
-    return _variants("degenerate", {c: {"config": c} for c in DEGENERATE}, {"nsteps": "200", "every": "1"})
-
-
-def degenerate_metrics(run: Run) -> Metrics:
-    f = run.final
-    if f is None:
-        return {}
-    finite = all(np.all(np.isfinite(f[k])) for k in f)
-    return {"all_finite": bool(finite), "max_speed": float(np.max(np.hypot(f["vx"], f["vy"])))}
-
-
-# -- loaded contacts left alone: the two-type stack at rest under 300 MPa, and a steel
-# block resting on an aluminium slab under gravity (10^5 steps, 2D and 3D)
-
-LONG_STEPS = 100000
-QUICK_STEPS = 10000
-LONG_LOAD_SCHEMES = ("sph_contact", "dsph_contact", "dsph")    # 10^5 steps each: SPH, contact, default
-
-
-def stack_variants(quick: bool) -> list[Variant]:
-    steps = str(QUICK_STEPS if quick else LONG_STEPS)
-    labels = {"2D, Cu | Cu, 300 MPa": {"dim": "2"},
-              "3D, Cu | Cu, 300 MPa": {"dim": "3", "ncol": "10", "nrow": "4"}}
-    return [v for v in _variants("interface-lattice", labels, {"nsteps": steps, "every": "100" if quick else "500"})
-            if v.scheme in LONG_LOAD_SCHEMES]
-
-
-def stack_metrics(run: Run) -> Metrics:
-    """The largest speed (exact: 0; the perturbation is 1.5e-14 m/s) and its growth rate
-    per dx/c_L (interface_lattice.growth_rate)."""
-    from .interface_lattice import growth_rate
-
-    h = run.history
-    found = re.search(r"^STACK dx/cl ([-+0-9.eE]+)", run.text, re.M)
-    if not h or "vmax" not in h or not found:
-        return {}
-    return {"vmax_peak": float(np.nanmax(h["vmax"])), "vmax_end": float(h["vmax"][-1]),
-            "growth_per_dx_over_cl": growth_rate(h["time"], h["vmax"], float(found.group(1)))}
-
-
-def block_variants(quick: bool) -> list[Variant]:
-    common = {"nsteps": str(QUICK_STEPS if quick else LONG_STEPS), "ramp": str(2000 if quick else 20000),
-              "every": "100" if quick else "500"}
-    labels = {"2D": {"dim": "2"}, "3D": {"dim": "3", "nslab": "12", "nblock": "4"}}
-    return [v for v in _variants("resting-block", labels, common) if v.scheme in LONG_LOAD_SCHEMES]
-
-
-def block_metrics(run: Run) -> Metrics:
-    """The kinetic energy after gravity is ramped in: its largest value over the last
-    fifth of the run over that over the first fifth after the ramp (< 1: it decays)."""
-    h = run.history
-    if not h or "K" not in h:
-        return {}
-    ramp = float(run.variables.get("ramp", 20000))
-    after = h["step"] >= ramp
-    k = h["K"][after]
-    if len(k) < 10:
-        return {}
-    fifth = max(1, len(k) // 5)
-    return {"kinetic_ratio_late_to_early": float(np.max(k[-fifth:]) / np.max(k[:fifth])),
-            "kinetic_end_J": float(k[-1]), "vmax_end": float(h["vmax"][-1])}
-
-
-CASES: dict[str, Case] = {c.name: c for c in (
-    Case("oscillating-plate", "Oscillating plate (Gray et al. 2001)", ("ytip",), plate_variants, plate_metrics,
-         (3.0, 18.0)),
-    Case("stiff-contrast", "Steel onto water: impedance and density contrast, h/dx, disorder",
-         ("v_steel", "y_steel", "p_water_max"), stiff_variants, stiff_metrics, (0.4, 2.0)),
-    Case("rubber-rings", "Colliding rubber rings (Gray et al. 2001)", ("v_ring1", "v_ring2"), rings_variants,
-         rings_metrics, (2.5, 11.0)),
-    Case("whipple-shield", "Whipple shield, Al onto Al at 6.7 km/s", ("x_front", "v_projectile"),
-         whipple_variants, whipple_metrics, (2.0, 4.0), timeout=1800.0),
-    Case("degenerate", "Degenerate configurations", (), degenerate_variants, degenerate_metrics, (0.2, 0.2),
-         timeout=120.0),
-    Case("interface-lattice", "A compressed two-type stack at rest (10^5 steps)", ("time", "vmax"),
-         stack_variants, stack_metrics, (5.0, 45.0), results="stability.json", energy_conserved=False),
-    Case("resting-block", "Steel block resting on an aluminium slab under gravity (10^5 steps)",
-         ("time", "vmax", "K_block"), block_variants, block_metrics, (5.0, 50.0), energy_conserved=False),
-)}
-
-
-# ------------------------------------------------------------------ driving
+from .stability_cases import CASES, Row, StabilityCase, plate_metrics, run_name, run_variant
+from .stability_measures import (
+    SCHEMES,
+    Metrics,
+    plate_period_theory,
+    scheme_label,
+    short_error,
+    stop_kind,
+    stop_step,
+    table_row,
+    title,
+)
+from .stability_plots import FIGURES, plate_convergence_figure, summary_figure
 
 
 def costs(quick: bool, names: Sequence[str] | None = None) -> list[float]:
@@ -496,17 +54,14 @@ def costs(quick: bool, names: Sequence[str] | None = None) -> list[float]:
     return out
 
 
-def run_case(case: Case, quick: bool, work: pathlib.Path, progress: Progress) -> list[Run]:
+def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Progress) -> list[Run]:
     runs = []
     for v in case.variants(quick):
         progress.step(f"{case.name}: {v.label}, {schemes.load().label(v.scheme)}")
-        r = run_variant(case, v, work / case.name / v.name)
+        r = run_variant(case, v, work / case.name / run_name(v))
         progress.note(f"{'completed' if r.completed else 'STOPPED: ' + short_error(r.error)} ({r.wall_time:.1f} s)")
         runs.append(r)
     return runs
-
-
-Row = tuple[Case, Run, Metrics, Metrics]
 
 
 def evaluate(quick: bool, work: pathlib.Path, progress: Progress,
@@ -536,7 +91,7 @@ def _num(m: Metrics, key: str) -> float:
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else float("nan")
 
 
-def case_note(case: Case, m: Metrics) -> str:
+def case_note(case: StabilityCase, m: Metrics) -> str:
     """The case-specific column of the table."""
     spacing = (f"nn spacing {_num(m, 'min_nn_spacing_ratio'):.2f}-{_num(m, 'max_nn_spacing_ratio'):.2f} dx"
                if np.isfinite(_num(m, "min_nn_spacing_ratio")) else "")
@@ -640,8 +195,6 @@ def stability_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> 
 def section_from_results(quick: bool, results: dict[str, list[Row]], outdir: pathlib.Path,
                          progress: Progress, elapsed: float) -> str:
     """The markdown section "## Stability" of evaluated cases, its figures into outdir."""
-    from .stability_plots import FIGURES, summary_figure
-
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     rows = [x for v in results.values() for x in v]
@@ -682,10 +235,8 @@ def write_examples(progress: Progress, names: Sequence[str] | None = None) -> No
 
 def write_examples_from(results: dict[str, list[Row]]) -> None:
     """Each evaluated case's example folder: results.json, figure and reference logs."""
-    from .stability_plots import FIGURES
-
     for name, items in results.items():
-        folder = examples_dir() / name
+        folder = example_dir(name)
         case = CASES[name]
         data: dict[str, object] = {"case": case.title, "profile": "full",
                                    "command": f"python -m lammps_dsph stability --examples --case {name}",
@@ -703,7 +254,7 @@ def write_examples_from(results: dict[str, list[Row]]) -> None:
         old_results = folder / case.results
         if old_results.exists() and "period_convergence" in json.loads(old_results.read_text()):
             data["period_convergence"] = json.loads(old_results.read_text())["period_convergence"]
-        old_results.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
+        write_json(old_results, data, indent=2)
         FIGURES[name]([r for _, r, _, _ in items], folder / case.figure)
 
 
@@ -716,21 +267,19 @@ def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGEN
     artificial stress of Gray et al. (the variants that complete): written into
     examples/oscillating-plate/results.json as "period_convergence", keyed by scheme
     name (the series of other schemes already there are kept)."""
-    from .stability_plots import plate_convergence_figure
-
     case = CASES["oscillating-plate"]
-    path = examples_dir() / case.name / "results.json"
+    path = example_dir(case.name) / "results.json"
     data = json.loads(path.read_text())
     series: dict[str, list[Metrics]] = dict(data.get("period_convergence", {}).get("series", {}))
     progress.plan([case.seconds[1] * (0.002 / dx) ** 3 for _ in names for dx in dxs])
     for scheme in names:
         series[scheme] = []
         for dx in dxs:
-            v = Variant(case.name, f"artificial stress, dx {dx * 1e3:g} mm", scheme,
-                        tuple(sorted({"dx": str(dx), "tend": tend, "every": "1",
-                                      "astress": f"artificial_stress 0.3 4 {dx}"}.items())))
+            v = Variant(f"artificial stress, dx {dx * 1e3:g} mm", scheme,
+                        variables={"astress": f"artificial_stress 0.3 4 {dx}", "dx": str(dx), "every": "1",
+                                   "tend": tend})
             progress.step(f"plate convergence: {v.label}, {schemes.load().label(scheme)}")
-            run = run_variant(case, v, work_dir() / "plate-convergence" / v.name)
+            run = run_variant(case, v, work_dir() / "plate-convergence" / run_name(v))
             row: Metrics = {"dx_m": dx, "particles_across": round(0.02 / dx), **table_row(run),
                             **plate_metrics(run)}
             progress.note(f"period {_num(row, 'period_s'):.4f} s ({run.wall_time:.0f} s)")
@@ -738,19 +287,9 @@ def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGEN
     out: dict[str, object] = {"command": "python -m lammps_dsph stability --plate-convergence",
                               "period_theory_s": plate_period_theory(), "tend_s": float(tend), "series": series}
     data["period_convergence"] = out
-    path.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
-    plate_convergence_figure(out, examples_dir() / case.name / "period-convergence.png")
+    write_json(path, data, indent=2)
+    plate_convergence_figure(out, example_dir(case.name) / "period-convergence.png")
     return out
-
-
-def _json_default(value: object) -> object:
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.floating):
-        return float(value)
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return str(value)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,8 @@ import numpy as np
 from ..dumps import Frame
 from ..runs import Run
 from .plots import pyplot
-from .stability import SCHEMES, Row, plate_period_theory, short_error, sim_time, title
+from .stability_cases import Row
+from .stability_measures import SCHEMES, plate_period_theory, short_error, sim_time, title
 
 
 def _snapshot(ax: Any, frame: Frame, text: str, scale: float = 1e3, s: float = 3.0) -> None:
