@@ -17,8 +17,8 @@ import math
 import pytest
 
 from lammps_dsph.session import run_lmp
-from lammps_dsph.verify.taylor import (CASES, D0_MM, L0_MM, Case, TaylorRun, example_dir, parse_final, run_case,
-                                       spacing, table)
+from lammps_dsph.verify.taylor import table
+from lammps_dsph.verify.taylor_runs import CASES, D0_MM, L0_MM, Shot, TaylorRun, parse_final, run_case, spacing, taylor_dir
 
 
 @pytest.mark.slow
@@ -43,7 +43,7 @@ def test_coarse_copper_190_dsph(tmp_path):
 
 
 def test_failed_run_is_reported_not_raised(tmp_path):
-    bad = Case("bad", "unobtanium", 190.0, 16.21, 13.56)
+    bad = Shot("bad", "unobtanium", 190.0, 16.21, 13.56)
     run = run_case(bad, "dsph", 6, tmp_path)
     assert not run.completed
     assert run.error
@@ -74,7 +74,7 @@ def test_deck_builds_the_nominal_rod(n, tmp_path):
     dx = spacing(n)
     assert abs(L0_MM / (dx * 1e3) - round(L0_MM / (dx * 1e3))) < 1e-9
     assert abs(D0_MM / (dx * 1e3) - n) < 0.1 * n
-    proc = run_lmp(str(example_dir() / "in.taylor-bar"), variables={"setup_only": 1, "dx": f"{dx:.12g}"},
+    proc = run_lmp(str(taylor_dir() / "in.taylor-bar"), variables={"setup_only": 1, "dx": f"{dx:.12g}"},
                    cwd=str(tmp_path), timeout=120)
     assert proc.returncode == 0, proc.stdout[-2000:]
     line = [x for x in proc.stdout.splitlines() if x.startswith("TAYLOR_SETUP")][-1].split()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 from types import ModuleType
+from typing import Any
 
 
 def pyplot() -> ModuleType:
@@ -13,3 +15,25 @@ def pyplot() -> ModuleType:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def axes(ax: Any, xlabel: str = "", ylabel: str = "", title: str = "", legend: float = 0.0,
+         grid: str = "major", fontsize: float = 9.0) -> None:
+    """Label an axes: its x and y labels, a title (at ``fontsize``), a legend of that
+    font size (0: none; only if something is labelled) and a grid ('' for none)."""
+    if xlabel:
+        ax.set_xlabel(xlabel)
+    if ylabel:
+        ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=fontsize)
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=legend)
+    if grid:
+        ax.grid(alpha=0.3, which=grid)
+
+
+def save(fig: Any, path: str | os.PathLike[str], dpi: int = 100) -> None:
+    """Write the figure and free it."""
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)

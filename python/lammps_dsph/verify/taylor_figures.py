@@ -1,0 +1,196 @@
+"""The figures and the summary of the Taylor bar (lammps_dsph.verify.taylor): errors
+against wall time and against the spacing, the final shapes and profiles."""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+from collections.abc import Sequence
+
+from ..dumps import read_dump
+from . import taylor_profile
+from .plots import pyplot
+from .taylor_runs import (
+    CASES,
+    COLORS,
+    D0_MM,
+    L0_MM,
+    PEER,
+    SCHEMES,
+    Shot,
+    TaylorRun,
+    _final_dump,
+    _fmt,
+    _pct,
+    label,
+    run_folder,
+    spacing,
+)
+
+
+def _experimental_cases(runs: Sequence[TaylorRun]) -> list[str]:
+    return [name for name in dict.fromkeys(r.case for r in runs) if CASES[name].L_exp is not None]
+
+
+def _series(runs: Sequence[TaylorRun], case: str, scheme: str) -> list[TaylorRun]:
+    return sorted((r for r in runs if r.case == case and r.scheme == scheme and r.completed and r.cfl is None),
+                  key=lambda r: r.n)
+
+
+def _error(r: TaylorRun, attr: str) -> float:
+    case = CASES[r.case]
+    return r.length_error(case) if attr == "length_error" else r.diameter_error(case)
+
+
+def work_precision_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None:
+    """|L_f error| and |D_f error| against wall time, log-log, one line per scheme/peer."""
+    plt = pyplot()
+    cases = _experimental_cases(runs)
+    fig, axes = plt.subplots(len(cases) or 1, 2, figsize=(11, 3.8 * max(len(cases), 1)),
+                             constrained_layout=True, squeeze=False)
+    for row, name in zip(axes, cases):
+        for k, (attr, what) in enumerate((("length_error", "L_f"), ("diameter_error", "D_f"))):
+            ax = row[k]
+            for scheme in SCHEMES:
+                pts = [(r.wall_time, abs(_error(r, attr)), r.n) for r in _series(runs, name, scheme)]
+                pts = [p for p in pts if p[1] > 0 and p[0] > 0]
+                if not pts:
+                    continue
+                ax.loglog([p[0] for p in pts], [100 * p[1] for p in pts], "o-", color=COLORS[scheme],
+                          label=label(scheme))
+                for t, e, n in pts:
+                    ax.annotate(f"n={n}", (t, 100 * e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+            ax.set_xlabel("wall time (s), 1 rank")
+            ax.set_ylabel(f"|{what} - experiment| (%)")
+            ax.set_title(f"Taylor bar {name}: work-precision, {what}", fontsize=9)
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def convergence_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None:
+    """L_f and D_f error (signed, %) against dx, one line per scheme/peer and case."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    markers = dict(zip(CASES, "osd^"))
+    for name in _experimental_cases(runs):
+        for scheme in SCHEMES:
+            rs = _series(runs, name, scheme)
+            if not rs:
+                continue
+            for ax, attr in zip(axes, ("length_error", "diameter_error")):
+                ax.plot([r.dx_mm for r in rs], [100 * _error(r, attr) for r in rs],
+                        marker=markers[name], color=COLORS[scheme], ls="-" if name == "cu-190" else "--",
+                        label=f"{name} {label(scheme)}")
+    for ax, what in zip(axes, ("L_f", "D_f")):
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xlabel("particle spacing dx (mm)")
+        ax.set_ylabel(f"{what} error vs experiment (%)")
+        ax.set_title(f"Taylor bar: {what} against resolution", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def final_shape_figure(runs: Sequence[TaylorRun], runs_dir: pathlib.Path, path: pathlib.Path) -> bool:
+    """Final particle positions (the x-z section |y| < dx) of the finest completed run of
+    each scheme/peer for copper at 190 m/s, with the measured L_f and D_f; False if there
+    is nothing to plot."""
+    finest = [rs[-1] for rs in (_series(runs, "cu-190", s) for s in SCHEMES) if rs]
+    finest = [r for r in finest if (runs_dir / run_folder(r.case, r.scheme, r.n) / "final.dump").exists()]
+    if not finest:
+        return False
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(finest), figsize=(max(3.0 * len(finest), 6.0), 5.0), constrained_layout=True,
+                             sharey=True, squeeze=False)
+    case = CASES["cu-190"]
+    assert case.L_exp is not None and case.D_exp is not None
+    for ax, r in zip(axes[0], finest):
+        d = read_dump(str(runs_dir / run_folder(r.case, r.scheme, r.n) / "final.dump"))
+        band = abs(d["y"]) < r.dx_mm * 1e-3
+        ax.scatter(1e3 * d["x"][band], 1e3 * d["z"][band], s=6, label="final")
+        ax.axhline(case.L_exp, color="r", lw=0.8, ls="--", label=f"experiment L_f {case.L_exp}")
+        for sign in (-1, 1):
+            ax.axvline(sign * case.D_exp / 2, color="g", lw=0.8, ls=":")
+            ax.axvline(sign * D0_MM / 2, color="0.6", lw=0.6)
+        ax.axhline(L0_MM, color="0.6", lw=0.6)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (mm), section |y| < dx")
+        ax.set_ylim(0.0, 27.0)
+        ax.set_xlim(-9.0, 9.0)
+        ax.set_title(f"{label(r.scheme)}, n={r.n}\nL_f {r.length:.2f}, D_f {r.diameter:.2f} mm", fontsize=8)
+    axes[0][0].set_ylabel("z (mm)")
+    axes[0][0].legend(fontsize=6, loc="upper right")
+    fig.suptitle("copper 190 m/s, final shape; grey: initial rod, red/green: measured L_f, D_f", fontsize=8)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return True
+
+
+def profile_figure(runs: Sequence[TaylorRun], runs_dir: pathlib.Path, material: str, path: pathlib.Path) -> bool:
+    """The computed final profiles r(z) of the finest run of each scheme over the measured
+    one (the shot of that material with a measured profile); False if none."""
+    computed = []
+    for name in _experimental_cases(runs):
+        if CASES[name].material != material:
+            continue
+        for scheme in SCHEMES:
+            done = _series(runs, name, scheme)
+            if not done:
+                continue
+            r = done[-1]
+            dump = _final_dump(runs_dir / run_folder(name, scheme, r.n, r.cfl))
+            if dump.exists():
+                prof, _, err = taylor_profile.compare_dump(str(dump), material, spacing(r.n))
+                computed.append(dataclasses.replace(
+                    prof, label=f"{label(scheme)}, n = {r.n} (profile error {100 * err.error:.1f} %)"))
+    if not computed:
+        return False
+    taylor_profile.plot_profiles(computed, taylor_profile.load_measured(material), str(path),
+                                 title=f"Taylor bar, {material}: final profile against the measured one")
+    return True
+
+
+def summary(runs: Sequence[TaylorRun]) -> list[str]:
+    """Sentences drawn from the numbers: the finest completed run of each scheme/peer."""
+    lines = []
+    for name in dict.fromkeys(r.case for r in runs if r.cfl is None):
+        c = CASES[name]
+        best = {s: _series(runs, name, s)[-1] for s in SCHEMES if _series(runs, name, s)}
+        if not best:
+            lines.append(f"- {name}: no run completed.")
+            continue
+        parts = []
+        for s, r in best.items():
+            err = (f" ({_pct(r.length_error(c))} %, D_f {_fmt(r.diameter)} mm {_pct(r.diameter_error(c))} %)"
+                   if c.L_exp else f", D_f {_fmt(r.diameter)} mm")
+            parts.append(f"{label(s)} {_fmt(r.length)} mm{err} at n = {r.n} in {r.wall_time:.0f} s")
+        ref = f"experiment L_f {c.L_exp} mm, D_f {c.D_exp} mm" if c.L_exp else "no checked experiment"
+        lines.append(f"- {name} ({ref}): " + "; ".join(parts) + ".")
+        if c.L_exp and PEER in best:
+            lines += _versus_peer(runs, c)
+    return lines
+
+
+def _versus_peer(runs: Sequence[TaylorRun], c: Shot) -> list[str]:
+    """Our schemes against smd/tlsph at the finest resolution both completed."""
+    peer = {r.n: r for r in _series(runs, c.name, PEER)}
+    out = []
+    for attr, what in (("length_error", "L_f"), ("diameter_error", "D_f")):
+        pairs = [(r, peer[r.n]) for s in SCHEMES if s != PEER for r in _series(runs, c.name, s) if r.n in peer]
+        if not pairs:
+            continue
+        n = max(r.n for r, _ in pairs)
+        ours = {r.scheme: abs(_error(r, attr)) for r, _ in pairs if r.n == n}
+        best = min(ours, key=lambda s: ours[s])
+        theirs = abs(_error(peer[n], attr))
+        verdict = "closer to" if ours[best] < theirs else "farther from"
+        text = (f"  {what} at n = {n}: our best scheme, {label(best)}, is {verdict} the experiment than "
+                f"smd/tlsph ({100 * ours[best]:.1f} % against {100 * theirs:.1f} %)")
+        if what == "L_f":
+            mine = next(r for r, _ in pairs if r.n == n and r.scheme == best)
+            text += f"; wall time {mine.wall_time:.0f} s against {peer[n].wall_time:.0f} s"
+        out.append(text + ".")
+    return out
