@@ -20,7 +20,7 @@ from ..inprocess import Session, run_inprocess
 from ..runs import Run
 from ..session import repo_root
 from .materials import ELASTIC, finite_strain_interface, impact_interface
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 
 L_BAR = 0.05  # bar length, m (examples/bars/in.bars)
 
@@ -273,12 +273,10 @@ def convergence_figure(results: Sequence[BarResult], path: str) -> None:
     axes[1].set_title("steel onto aluminium: interface stress error", fontsize=9)
     axes[2].set_title("identical bars: |striker residual| / v (exact 0)", fontsize=9)
     for ax in axes:
-        ax.set_xlabel("particles per bar")
-        ax.grid(alpha=0.3, which="both")
+        decorate(ax, "particles per bar", grid="both")
     axes[0].set_ylabel("relative error")
     axes[2].legend(fontsize=7)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, 110)
 
 
 def job(args: argparse.Namespace) -> int:

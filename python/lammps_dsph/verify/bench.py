@@ -1,21 +1,10 @@
 """Particle-steps per second of sph/solid against LAMMPS's own SPH styles, measured in
-one session and interleaved (timings live here, never in tests).
+one session and interleaved (timings live here, never in tests); the sections (styles,
+threads, mpi, scaling, balance, failure) are described in bench/README.md.  Writes
+bench/results.json and bench/scaling.png and prints the tables; the decks are
+bench/in.bench and bench/in.bench-impact, every run through runs.run_deck.
 
-    python -m lammps_dsph bench [--N 30] [--steps 200] [--repeat 2]
-                                [--sections styles,threads,mpi,scaling,balance,failure]
-                                [--scaling-max 1000000]
-
-Sections (each measured in the same session, so the ratios are comparable):
-  styles   the 3D block of N^3 particles for every style and physics (ratios to
-           sph/taitwater and smd/ulsph);
-  threads  sph/solid/omp on 1 and 2 OpenMP threads against sph/solid;
-  mpi      sph/solid on 1 and 2 MPI ranks at ~10^5 particles;
-  scaling  particle-steps/s, ns per neighbour pair and memory per particle against
-           particle count (10^4 ... 10^6) in 2D and 3D;
-  balance  a two-body impact on 2 and 4 ranks with and without fix balance (rcb):
-           LAMMPS's imbalance figures and the time.
-Writes bench/results.json and bench/scaling.png and prints the tables.  The decks are
-bench/in.bench and bench/in.bench-impact; every run goes through runs.run_deck.
+    python -m lammps_dsph bench [--N 30] [--steps 200] [--repeat 2] [--sections ...]
 """
 
 from __future__ import annotations
@@ -31,7 +20,7 @@ from typing import Any
 
 from ..runs import Run, run_deck
 from ..session import repo_root
-from .plots import pyplot
+from .plots import pyplot, save
 from .progress import Progress
 
 TAIT, ULSPH = "sph/taitwater", "smd/ulsph (linear EOS + elastic)"
@@ -315,8 +304,7 @@ def scaling_figure(scaling: Mapping[str, Any], path: str) -> None:
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, 120)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

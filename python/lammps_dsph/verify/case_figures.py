@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 from ..dumps import Array, Frame, read_dump
 from ..runs import Run
 from .materials import AL_6061, SHOCK, STEEL_4340, ShockSolid, hugoniot_interface
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 
 DX = 0.005
 Runs = dict[str, Run]
@@ -90,12 +90,10 @@ def _deformation_panels(runs: Runs, path: str, title: str) -> None:
         ax.set_aspect("equal")
         ax.set_xlim(-115, 115)
         ax.set_ylim(-25, 75)
-        ax.set_title(label, fontsize=9)
-        ax.set_xlabel("x (mm)")
+        decorate(ax, "x (mm)", "", label, grid="", fontsize=9)
     axes[0][0].set_ylabel("y (mm)")
     fig.suptitle(title, fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, 110)
 
 
 def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: float = 50.0) -> None:
@@ -105,13 +103,8 @@ def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: 
         if "step" in r.history:
             ax.plot(r.history["step"] * dt_ns * 1e-3, r.history[key],
                     label=label + ("" if r.completed else " (stopped)"))
-    ax.set_xlabel("time (µs)")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    decorate(ax, "time (µs)", ylabel, title, legend=8, fontsize=10)
+    save(fig, path, 110)
 
 
 # ---------------------------------------------------------------- case 1
@@ -128,11 +121,8 @@ def case1_figure(runs: Runs, folder: str) -> None:
             order = paper_numbering(r.final, 20, 10)
             ax.plot(np.arange(1, 61), 1.0 + r.final["c_solid[20]"][order][:60], ".-", label=label)
     ax.set_xlabel("steel particle number (paper's Fig. 5 order: 1-10 = column at the interface)")
-    ax.set_ylabel("ρ/ρ₀ at step 1400")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.savefig(os.path.join(folder, "steel-density.png"), dpi=110)
-    plt.close(fig)
+    decorate(ax, "", "ρ/ρ₀ at step 1400", legend=8)
+    save(fig, os.path.join(folder, "steel-density.png"), 110)
     _histories(runs, "v_striker", "steel centre-of-mass velocity (m/s)",
                os.path.join(folder, "striker-velocity.png"), "Steel onto aluminium, 140 m/s")
 
@@ -172,12 +162,8 @@ def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> 
     ax.plot(-grid * 100, [-material.uniaxial_stress(x) / 1e9 for x in grid], "k--",
             label=f"uniaxial strain, {material.name} (theory)")
     ax.set_xlabel("compressive strain −ε_xx at point A (%)")
-    ax.set_ylabel("compressive stress −σ_xx (GPa)")
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    decorate(ax, "", "compressive stress −σ_xx (GPa)", title, legend=8, fontsize=10)
+    save(fig, path, 110)
 
 
 def point_a_metrics(runs: Runs, material: ShockSolid, hugoniot: float) -> Metrics:
@@ -271,13 +257,9 @@ def case5_figure(runs: Runs, folder: str) -> None:
         axes[1].plot(t, r.history["A_p"] / 1e9, label=label)
         axes[2].plot(t, r.history["A_Y"] / 1e6, label=label)
     for ax, yl in zip(axes, ("specific internal energy (kJ/kg)", "pressure (GPa)", "yield stress (MPa)")):
-        ax.set_xlabel("time (µs)")
-        ax.set_ylabel(yl)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        decorate(ax, "time (µs)", yl, legend=8)
     fig.suptitle("Point A, steel onto aluminium at 300 m/s: DSPH density vs DSPH density + energy", fontsize=10)
-    fig.savefig(os.path.join(folder, "point-A-energy.png"), dpi=110)
-    plt.close(fig)
+    save(fig, os.path.join(folder, "point-A-energy.png"), 110)
 
 
 def case5_metrics(runs: Runs) -> Metrics:
@@ -319,11 +301,8 @@ def case7_figure(runs: Runs, folder: str) -> None:
         ax.plot(s * 0.05, o * 1e3, ".-", label=label + ("" if r.completed else " (stopped)"))
     ax.set_xlabel("time (µs)")
     ax.set_ylabel("largest interface opening (mm)")
-    ax.set_title("Bonded steel/aluminium beam under a couple", fontsize=10)
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.savefig(os.path.join(folder, "interface-opening.png"), dpi=110)
-    plt.close(fig)
+    decorate(ax, "", "", "Bonded steel/aluminium beam under a couple", legend=7, fontsize=10)
+    save(fig, os.path.join(folder, "interface-opening.png"), 110)
     done = {k: v for k, v in runs.items() if v.completed and v.final is not None}
     if not done:
         return
@@ -335,8 +314,7 @@ def case7_figure(runs: Runs, folder: str) -> None:
         ax.set_aspect("equal")
         ax.set_title(label, fontsize=8)
     axes[-1, 0].set_xlabel("x (mm)")
-    fig.savefig(os.path.join(folder, "deformation.png"), dpi=110)
-    plt.close(fig)
+    save(fig, os.path.join(folder, "deformation.png"), 110)
 
 
 def case7_metrics(runs: Runs) -> Metrics:

@@ -24,7 +24,7 @@ from ..dumps import Frame
 from ..runs import run_deck
 from .common import deck_path, example_dir, write_json
 from .materials import Elastic
-from .plots import pyplot
+from .plots import pyplot, save
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 
@@ -202,5 +202,4 @@ def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], p
     ax.set_title("brittle rod: fragments (steps) and predicted mean (--, : with the failure delay)", fontsize=8)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)

@@ -18,7 +18,7 @@ import numpy as np
 from ..dumps import Array
 from ..inprocess import Measured, Session, run_inprocess
 from ..session import repo_root
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 
 ESTIMATES = ("sph", "cspm", "dsph")   # the columns of compute sph/interp, in order
 
@@ -216,11 +216,9 @@ def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
             im = ax.imshow(np.abs(errs[s]), origin="lower", aspect="auto", extent=extent, vmin=0.0,
                            vmax=vmax, cmap="viridis")
             ax.set_title(f"{s.upper()} {label}\nmax |error| = {np.max(np.abs(errs[s])):.3g}")
-            ax.set_xlabel("y (shift of particle 12)")
-            ax.set_ylabel("x (shift of particle 11)")
+            decorate(ax, "y (shift of particle 12)", "x (shift of particle 11)", grid="")
         fig.colorbar(im, ax=axes[row, :], label="|error| at particle 10")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, 110)
 
 
 def job(args: argparse.Namespace) -> int:

@@ -1,14 +1,7 @@
-"""A bar in uniaxial tension with Johnson-Cook ductile damage
-(examples/jc-tension) against the Johnson & Cook (1985) failure strain.
-
-In uniaxial stress the triaxiality is sigma* = -p/sigma_vm = 1/3, and with
-D4 = D5 = 0 the damage D = sum d eps_p / eps_f reaches 1 at the plastic strain
-
-    eps_f(1/3) = D1 + D2 exp(D3 / 3).
-
-A run measures the plastic strain, the triaxiality and the position of the
-first atoms to fail (the run stops there), the bar's strain ln(L/L0), and the
-mean triaxiality of the interior atoms.
+"""A bar in uniaxial tension with Johnson-Cook ductile damage (examples/jc-tension)
+against the Johnson & Cook (1985) failure strain: in uniaxial stress the triaxiality is
+1/3 and, with D4 = D5 = 0, the damage reaches 1 at eps_f(1/3) = D1 + D2 exp(D3 / 3).
+A run measures the plastic strain, triaxiality and position of the first atoms to fail.
 
     python -m lammps_dsph jc-tension [--out examples/jc-tension]
 """

@@ -1,27 +1,13 @@
 """The stability limit of the time step of pair sph/solid + fix sph/solid, from the
 energy of the linearised elastic scheme (independent of the C++: numpy only).
 
-Linearised about a stress-free state at rest, the corrected scheme is a linear
-spring network: with L_i = sum_j V_j dwr_ij (v_j - v_i) (x) dx_ij B_i (dx_ij = x_i - x_j,
-dwr = W'(r)/r, B_i = A_i^-1, A_i = -sum_j V_j dwr_ij dx_ij (x) dx_ij) as the map
-G: u -> L, the stress update sigma' = C : sym(L) and the force that does exactly the
-work of it (F = -G^T V sigma, the pair force of the corrected momentum equation),
-
-    M u'' = -K u,    K = G^T diag(V_i C) G,
-
-and its elastic energy is 1/2 sum_i V_i eps_i : C : eps_i.  fix sph/solid advances it
-like Stormer-Verlet (kick-drift-kick, the stress from the mid-step velocity), which
-keeps a positive modified energy, and so stays bounded, exactly when
-
-    omega_max dt < 2,   omega_max^2 = the largest eigenvalue of M^-1 K.
-
-On a lattice, a plane wave u_j = a exp(i k.x_j) gives L = i a (x) g(k) with
-g(k) = B sum_j V_j dwr_j sin(k.dx_j) dx_j, and omega_max = c max_k |g(k)| (the acoustic
-tensor's largest eigenvalue is rho c^2 |g|^2, c the longitudinal sound speed).  Since
-h max_k |g| is close to 1.1 in 1, 2 and 3 dimensions, the sound-speed criterion
-dt = C h / (c lambda_max(B)) of fix sph/solid/dt is stable up to C = 2 / (h max |g|),
-about 1.8 - 1.9 (``lattice_limit``); ``operator_max_frequency`` gives omega_max of any
-particle set, periodic or with free surfaces (where B is the bounded inverse).
+Linearised about a stress-free state at rest, the corrected scheme is a spring network
+M u'' = -K u, K = G^T diag(V_i C) G, with G: u -> L the corrected velocity gradient
+and C the elastic moduli; the kick-drift-kick update of fix sph/solid keeps a positive
+modified energy, and so stays bounded, exactly when omega_max dt < 2 (omega_max^2 the
+largest eigenvalue of M^-1 K).  ``lattice_limit`` gives omega_max on a lattice from the
+plane waves, ``operator_max_frequency`` for any particle set (periodic or with free
+surfaces, B the bounded inverse).  The argument: examples/time-step-limit/README.md.
 """
 
 from __future__ import annotations

@@ -1,13 +1,9 @@
-"""LAMMPS's own MACHDYN updated-Lagrangian SPH (pair_style smd/ulsph) as a peer in the
-error-against-run-time report, on the same problems at matched resolution.
-
-The decks are examples/bars/in.bars-ulsph and
-examples/separating-blocks/in.separating-blocks-ulsph; they take the same ``-var``
-options as their sph/solid counterparts (in.bars, in.separating-blocks), use the same
-geometry, materials, particle spacing, kernel support (2.4 spacings) and time step,
-and define the per-atom compute ``solid`` as ``smd/ulsph/stress`` (columns xx, yy, zz,
-xy, xz, yz, von Mises).  MACHDYN writes its set-up banner with C ``printf``: these runs
-are made with the process's standard output silenced (run_inprocess quiet).
+"""LAMMPS's own MACHDYN pair_style smd/ulsph as a peer in the report, on the same
+problems at matched resolution: examples/bars/in.bars-ulsph and
+examples/separating-blocks/in.separating-blocks-ulsph take the same ``-var`` options,
+geometry, materials, spacing, kernel support and time step as their sph/solid
+counterparts, with compute ``solid`` = smd/ulsph/stress (xx, yy, zz, xy, xz, yz, von
+Mises).  MACHDYN prints its banner with C printf: these runs silence stdout.
 """
 
 from __future__ import annotations

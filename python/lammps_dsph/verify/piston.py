@@ -1,82 +1,16 @@
 """Exact answer of the elastic-perfectly-plastic piston in 1D strain.
 
-A piston moving at constant speed ``u_p`` drives into a slab at rest (density
-rho0, no stress).  The material model is the one of ``pair_style sph/solid``
-with ``eos linear c0 strength plastic G Y``:
-
-* pressure ``p = c0^2 (rho - rho0)``;
-* hypoelastic deviatoric stress with the Jaumann rate and radial return onto the
-  von Mises surface of radius Y.
-
-1D strain (velocity ``(u(x, t), 0, 0)``, no rotation)
------------------------------------------------------
-The only strain rate is ``d_xx = du/dx``; its deviator is
-``d_xx (2/3, -1/3, -1/3)``, so ``dS_xx/dt = (4/3) G du/dx`` and
-``S_yy = S_zz = -S_xx/2``; the von Mises stress is ``3/2 |S_xx|``.  Continuity
-``drho/dt = -rho du/dx`` gives ``du/dx = -d ln(rho)/dt``, hence along any
-monotone compression path
-
-    S_xx = -(4/3) G ln(rho/rho0)             while (4/3) G ln(rho/rho0) <= 2Y/3,
-    S_xx = -2Y/3                             beyond (the radial return caps it),
-
-a function of rho alone.  With ``P = -sigma_xx = p - S_xx`` the normal stress
-(compression positive) is
-
-    P(rho) = c0^2 (rho - rho0) + min((4/3) G ln(rho/rho0), 2Y/3),
-
-and the equations ``rho_t + (rho u)_x = 0``, ``(rho u)_t + (rho u^2 + P)_x = 0``
-form a closed "p-system" (the energy equation is not needed: p does not depend
-on e).  In the specific volume tau = 1/rho, ``-dP/dtau = rho^2 dP/drho`` is
-``rho^2 c0^2 + (4/3) G rho`` on the elastic branch and ``rho^2 c0^2`` on the
-plastic one: P(tau) is convex on each branch (compression waves steepen into
-shocks), and its slope drops at the kink rho = rho_e, the Hugoniot elastic limit.
-A piston that pushes past the kink therefore makes two shocks: an elastic
-precursor up to the kink, then a slower plastic shock.
-
-Rankine-Hugoniot jumps
-----------------------
-Across a shock of Eulerian speed D from a state a (ahead) to b (behind), with
-the mass flux ``m = rho_a (D - u_a) = rho_b (D - u_b)``:
-
-    P_b - P_a = m (u_b - u_a),     m^2 = (P_b - P_a) / (1/rho_a - 1/rho_b),
-    u_b - u_a = sqrt((P_b - P_a) (1/rho_a - 1/rho_b)).
-
-The Lagrangian speed (reference coordinate X, reference density rho0) is
-``W = m / rho0``.
-
-Elastic precursor (state 0 -> e, the HEL).  The kink is where
-``(4/3) G ln(rho_e/rho0) = 2Y/3``:
-
-    rho_e = rho0 exp(Y / (2G)),   p_e = c0^2 (rho_e - rho0),   S_xx,e = -2Y/3,
-    sigma_xx,e = -p_e - 2Y/3,
-    m_e = sqrt(P_e rho0 rho_e / (rho_e - rho0)),   u_e = P_e / m_e,
-    D_e = W_e = m_e / rho0       (the material ahead is at rest at rho0).
-
-Plastic shock (e -> p, u = u_p).  On the plastic branch
-``P_p - P_e = c0^2 (rho_p - rho_e)``, so ``u_p - u_e = c0 (rho_p - rho_e) /
-sqrt(rho_e rho_p)``: a quadratic in ``s = sqrt(rho_p)`` with the positive root
-
-    rho_p = rho_e [(du + sqrt(du^2 + 4 c0^2)) / (2 c0)]^2,     du = u_p - u_e,
-    m_p = c0 sqrt(rho_e rho_p),   D_p = u_e + m_p / rho_e = u_p + m_p / rho_p,
-    W_p = m_p / rho0,   sigma_xx,p = -c0^2 (rho_p - rho0) - 2Y/3.
-
-The two-wave structure holds for ``u_e < u_p`` and ``m_p < m_e`` (the plastic
-shock slower than the precursor).  For ``u_p <= u_e`` there is one elastic
-shock (solved here by bisection on the monotone ``u(rho)``); when ``m_p >= m_e``
-the plastic shock overruns the precursor and one plastic shock goes from 0 to
-the piston state (bisection too).  Both shocks satisfy Lax's condition: the
-Lagrangian impedance ahead is below m, behind it above (convexity of each branch).
-
-Linear-acoustic approximation (for comparison)
-----------------------------------------------
-With the moduli at rho0, ``K = rho0 c0^2``, ``M = K + 4G/3``, ``c_L = sqrt(M/rho0)``,
-yield at the volumetric strain ``eps_e = Y/(2G)``:
-
-    sigma_HEL = -M eps_e = -Y (K + 4G/3) / (2G),   u_e = c_L eps_e,
-    sigma_p = sigma_HEL - rho0 c0 (u_p - u_e),  wave speeds c_L and c0.
-
-Copper (rho0 8930 kg/m^3, c0 3940 m/s, G 45 GPa, Y 90 MPa) at u_p = 20 m/s:
-see ``examples/piston/README.md`` and ``python -m lammps_dsph piston --exact``.
+A piston at constant speed u_p drives into a slab at rest (rho0, no stress) of the
+model of ``pair_style sph/solid`` with ``eos linear c0 strength plastic G Y``:
+p = c0^2 (rho - rho0), hypoelastic deviator with radial return.  In 1D strain the
+normal stress is a function of rho alone, P(rho) = c0^2 (rho - rho0) + min((4/3) G
+ln(rho/rho0), 2Y/3), so mass and momentum form a closed p-system; P(1/rho) is convex on
+each branch with a kink at the Hugoniot elastic limit rho_e = rho0 exp(Y/(2G)).  A
+piston past the kink makes an elastic precursor shock to the HEL and a slower plastic
+shock behind it, each given by its Rankine-Hugoniot jumps (no linearisation); below
+the HEL, or when the plastic shock is overdriven, one shock (by bisection).  The
+derivation, the jump formulas and the linear-acoustic comparison (``acoustic``) are in
+examples/piston/README.md; ``python -m lammps_dsph piston --exact`` prints the numbers.
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ from ..runs import run_deck
 from .common import deck_path, example_dir, write_json
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
 from .piston import table as exact_table
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 from .progress import Progress
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
@@ -321,16 +321,14 @@ def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str
         ax_z.axhline(lin.sigma_hel / 1e6, color="0.6", lw=0.6, ls=":", label="acoustic HEL")
     ax_s.set_ylabel("sigma_xx (MPa)")
     ax_u.set_ylabel("u (m/s)")
-    ax_z.set_ylabel("sigma_xx (MPa), precursor")
-    ax_z.set_xlabel("x (mm); piston face at u_p t")
+    decorate(ax_z, "x (mm); piston face at u_p t", "sigma_xx (MPa), precursor", grid="")
     ax_s.legend(fontsize=7, loc="lower right")
     ax_z.legend(fontsize=7, loc="lower right")
     ax_s.set_title(title or "copper piston at 20 m/s, 1D strain")
     for ax in (ax_s, ax_u, ax_z):
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, 120)
 
 
 def costs(quick: bool) -> list[float]:

@@ -17,16 +17,17 @@ def pyplot() -> ModuleType:
     return plt
 
 
-def axes(ax: Any, xlabel: str = "", ylabel: str = "", title: str = "", legend: float = 0.0,
-         grid: str = "major", fontsize: float = 9.0) -> None:
-    """Label an axes: its x and y labels, a title (at ``fontsize``), a legend of that
-    font size (0: none; only if something is labelled) and a grid ('' for none)."""
+def decorate(ax: Any, xlabel: str = "", ylabel: str = "", title: str = "", legend: float = 0.0,
+         grid: str = "major", fontsize: float | None = None) -> None:
+    """Label an axes: its x and y labels, a title (at ``fontsize``, else matplotlib's),
+    a legend of font size ``legend`` (0: none; only if something is labelled) and a
+    grid of the ticks ``grid`` ('' for none)."""
     if xlabel:
         ax.set_xlabel(xlabel)
     if ylabel:
         ax.set_ylabel(ylabel)
     if title:
-        ax.set_title(title, fontsize=fontsize)
+        ax.set_title(title, **({} if fontsize is None else {"fontsize": fontsize}))
     if legend and ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=legend)
     if grid:

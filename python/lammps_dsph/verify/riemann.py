@@ -1,31 +1,14 @@
 """Exact Riemann solver for the 1D Euler equations of an ideal (gamma-law) gas.
 
-The solution of the Riemann problem with piecewise constant initial data
-``left`` (x < x0) and ``right`` (x > x0) consists of a left wave (shock or
-rarefaction), a contact discontinuity moving at ``u_star`` and a right wave.
-The star-region pressure ``p_star`` is the root of Toro's pressure function
+The solution of the Riemann problem with piecewise constant data ``left`` (x < x0)
+and ``right`` (x > x0) is a left wave (shock or rarefaction), a contact moving at
+``u_star`` and a right wave.  ``p_star`` is the root of Toro's pressure function
+f(p) = f_L(p) + f_R(p) + (u_R - u_L), solved by Newton-Raphson from the
+two-rarefaction guess; the solution is sampled on S = (x - x0)/t (Rankine-Hugoniot
+densities behind shocks, isentropic ones behind rarefactions, the self-similar fan).
 
-    f(p) = f_L(p) + f_R(p) + (u_R - u_L) = 0,
-
-with, for K = L, R,
-
-    f_K(p) = (p - p_K) * sqrt(A_K / (p + B_K))                   if p > p_K (shock),
-    f_K(p) = 2 a_K / (gamma - 1) * ((p / p_K)**z - 1)             if p <= p_K (rarefaction),
-
-    A_K = 2 / ((gamma + 1) rho_K),  B_K = (gamma - 1) / (gamma + 1) p_K,
-    z = (gamma - 1) / (2 gamma),  a_K = sqrt(gamma p_K / rho_K),
-
-solved by Newton-Raphson iteration from the two-rarefaction guess; then
-``u_star = (u_L + u_R) / 2 + (f_R(p_star) - f_L(p_star)) / 2``.  The solution
-is sampled on the similarity variable S = (x - x0) / t (shock Rankine-Hugoniot
-densities, isentropic star densities behind rarefactions, and the
-self-similar fan interior).
-
-Reference:
-    E. F. Toro, *Riemann Solvers and Numerical Methods for Fluid Dynamics:
-    A Practical Introduction*, 3rd ed., Springer, 2009, Sections 4.2-4.5
-    (solution of the Riemann problem, pressure function, Newton-Raphson
-    iteration for p*, sampling of the complete solution).
+Reference: E. F. Toro, *Riemann Solvers and Numerical Methods for Fluid Dynamics*,
+3rd ed., Springer, 2009, Sections 4.2-4.5 (the equation numbers below are Toro's).
 """
 
 from __future__ import annotations

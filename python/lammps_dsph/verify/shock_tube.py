@@ -17,7 +17,7 @@ from .. import schemes
 from ..dumps import Frame
 from ..runs import run_deck
 from ..session import repo_root
-from .plots import pyplot
+from .plots import pyplot, save
 from .problems import LIU, SOD, T_END, Tube, shock_errors
 from .riemann import State, sample, star_state
 
@@ -60,8 +60,7 @@ def profiles_figure(finals: dict[tuple[str, str], Frame], path: str) -> None:
         ax.set_ylabel("ρ")
         ax.set_title(f"{'Liu & Liu' if tube is LIU else 'Sod'}: {tube.nleft + 80} particles, t = 0.2", fontsize=9)
         ax.legend(fontsize=8)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, 110)
 
 
 def _ratio(mine: dict[str, object], base: dict[str, object], q: str) -> float:

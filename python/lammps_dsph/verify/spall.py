@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from ..result_line import ResultLine
 from ..runs import run_deck
 from .common import deck_path, example_dir, write_json
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 
 D_FLYER = 0.002  # must match examples/spall/in.spall
 
@@ -146,9 +146,7 @@ def _plot(rows: Sequence[SpallRun], path: str) -> None:
     ax[1].set_title(f"ramp flyer: free face; du exact = 2 sigma_s/(rho0 c_L) = {rows[0]['du_expected']:.1f} m/s",
                     fontsize=9)
     for a in ax[:2]:
-        a.set_xlabel("t c_L / d")
-        a.set_ylabel("free-face velocity (m/s)")
-        a.legend(fontsize=7)
+        decorate(a, "t c_L / d", "free-face velocity (m/s)", legend=7, grid="")
     res = [r for r in rows if r["series"] == "resolution" and r["profile"] == "ramp"]
     ax[2].plot([r["n"] for r in res], [r["sigma_pullback"] / 1e6 for r in res], "o-", label="ramp: rho0 c_L du/2")
     flat = [r for r in rows if r["series"] == "resolution" and r["profile"] == "flat"]
@@ -156,9 +154,6 @@ def _plot(rows: Sequence[SpallRun], path: str) -> None:
                label="flat: notch (not a measurement)")
     ax[2].axhline(400.0, color="k", ls="--", label="input limit")
     ax[2].set_xscale("log")
-    ax[2].set_xlabel("particles across the flyer")
-    ax[2].set_ylabel("spall strength (MPa)")
-    ax[2].legend(fontsize=8)
+    decorate(ax[2], "particles across the flyer", "spall strength (MPa)", legend=8, grid="")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..runs import Run, run_deck
 from ..session import repo_root
-from .plots import pyplot
+from .plots import pyplot, save
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
 R_DISK = 0.01      # m, the deck's radius
@@ -107,8 +107,7 @@ def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
     axes[0].legend(fontsize=8)
     fig.suptitle("Free spinning steel disk, R/dx = 20, CFL 0.3")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, 120)
 
 
 def _table(runs: Sequence[DiskRun]) -> list[str]:

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..dumps import Frame
 from ..runs import Run
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 from .stability_cases import Row
 from .stability_measures import SCHEMES, plate_period_theory, short_error, sim_time, title
 
@@ -49,8 +49,7 @@ def plate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
     tt = np.linspace(0, 0.4, 400)
     amp = max((float(np.nanmax(np.abs(r.history["ytip"]))) for r in runs if r.history and r.completed), default=0.0)
     ax.plot(tt, amp * 1e3 * np.sin(2 * np.pi * tt / theory), "k:", label=f"sine with theory period {theory:.3f} s")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("tip displacement (mm)")
+    decorate(ax, "time (s)", "tip displacement (mm)", grid="")
     ax.set_ylim(-40, 40)
     ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
@@ -63,8 +62,7 @@ def plate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
             axk.set_xlim(-15, 215)
             axk.set_ylim(-50, 70)
     fig.suptitle("Oscillating plate (Gray et al. 2001), 2D plane strain; positions in mm", fontsize=10)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def rings_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
@@ -90,12 +88,10 @@ def rings_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
     vel_ax.set_xlabel("time (ms)")
     vel_ax.set_ylabel("left ring mean vx (m/s)")
     vel_ax.legend(fontsize=6, ncol=2)
-    err_ax.set_xlabel("time (ms)")
-    err_ax.set_ylabel("|energy error|")
+    decorate(err_ax, "time (ms)", "|energy error|", grid="")
     err_ax.set_ylim(1e-7, 1e3)
     fig.suptitle("Colliding rubber rings (Gray et al. 2001), 2D plane strain; positions in mm", fontsize=10)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def stiff_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
@@ -109,8 +105,7 @@ def stiff_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
         if f is not None:
             _snapshot(axes[k // ncol, k % ncol], f, f"{title(r)}: {_status(r)}", s=2.0)
     fig.suptitle("Steel (blue) onto water (orange) at 200 m/s, t = 100 µs; positions in mm", fontsize=10)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def whipple_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
@@ -138,8 +133,7 @@ def whipple_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
         ax.set_ylim(-35, 35)
         ax.set_xlabel("x (mm)")
     fig.suptitle("Aluminium projectile (blue) through a 2.2 mm aluminium plate (orange) at 6.7 km/s", fontsize=10)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def degenerate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
@@ -152,8 +146,7 @@ def degenerate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
     ax.set_ylabel("|energy error| (+1e-17)")
     ax.legend(fontsize=6, ncol=2)
     ax.grid(alpha=0.3)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def _history_figure(column: str, ylabel: str) -> Callable[[Sequence[Run], pathlib.Path], None]:
@@ -164,12 +157,8 @@ def _history_figure(column: str, ylabel: str) -> Callable[[Sequence[Run], pathli
         for r in runs:
             if r.history and column in r.history:
                 ax.semilogy(r.history["step"], np.abs(r.history[column]) + 1e-30, label=title(r))
-        ax.set_xlabel("step")
-        ax.set_ylabel(ylabel)
-        ax.legend(fontsize=6)
-        ax.grid(alpha=0.3)
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
+        decorate(ax, "step", ylabel, legend=6)
+        save(fig, path)
     return figure
 
 
@@ -196,8 +185,7 @@ def summary_figure(rows: Sequence[Row], path: pathlib.Path) -> None:
     ax.set_yticklabels(labels, fontsize=6)
     ax.invert_yaxis()
     ax.set_xlabel("max |energy error| over the run (green: completed, red: stopped with an ERROR)")
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
 
 
 def plate_convergence_figure(data: Mapping[str, Any], path: pathlib.Path) -> None:
@@ -214,8 +202,5 @@ def plate_convergence_figure(data: Mapping[str, Any], path: pathlib.Path) -> Non
             ax.loglog(*zip(*pts), "o-", label=table.label(scheme) if scheme in table else scheme)
     ax.set_xlabel("particle spacing dx (mm)")
     ax.set_ylabel(f"|period - {data['period_theory_s']:.4f} s| / theory")
-    ax.set_title("Oscillating plate with artificial stress: period error", fontsize=9)
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    decorate(ax, "", "", "Oscillating plate with artificial stress: period error", legend=8, grid="both", fontsize=9)
+    save(fig, path)

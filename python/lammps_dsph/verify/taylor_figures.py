@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 from ..dumps import read_dump
 from . import taylor_profile
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 from .taylor_runs import (
     CASES,
     COLORS,
@@ -62,11 +62,8 @@ def work_precision_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None
                     ax.annotate(f"n={n}", (t, 100 * e), fontsize=7, xytext=(3, 3), textcoords="offset points")
             ax.set_xlabel("wall time (s), 1 rank")
             ax.set_ylabel(f"|{what} - experiment| (%)")
-            ax.set_title(f"Taylor bar {name}: work-precision, {what}", fontsize=9)
-            ax.grid(alpha=0.3, which="both")
-            ax.legend(fontsize=7)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+            decorate(ax, "", "", f"Taylor bar {name}: work-precision, {what}", legend=7, grid="both", fontsize=9)
+    save(fig, path)
 
 
 def convergence_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None:
@@ -87,11 +84,8 @@ def convergence_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None:
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xlabel("particle spacing dx (mm)")
         ax.set_ylabel(f"{what} error vs experiment (%)")
-        ax.set_title(f"Taylor bar: {what} against resolution", fontsize=9)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+        decorate(ax, "", "", f"Taylor bar: {what} against resolution", legend=7, fontsize=9)
+    save(fig, path)
 
 
 def final_shape_figure(runs: Sequence[TaylorRun], runs_dir: pathlib.Path, path: pathlib.Path) -> bool:
@@ -124,8 +118,7 @@ def final_shape_figure(runs: Sequence[TaylorRun], runs_dir: pathlib.Path, path: 
     axes[0][0].set_ylabel("z (mm)")
     axes[0][0].legend(fontsize=6, loc="upper right")
     fig.suptitle("copper 190 m/s, final shape; grey: initial rod, red/green: measured L_f, D_f", fontsize=8)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save(fig, path)
     return True
 
 

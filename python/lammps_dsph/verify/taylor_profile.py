@@ -1,47 +1,23 @@
 """Final profiles r(z) of Taylor rods: measured, computed from a dump, and their error.
 
 The measured profiles (examples/taylor-bar/measured-profiles.csv) give the radius r
-at heights z above the impact face, from the impact face to the rear face.  A
-computed profile is made from the particle positions of a final dump of
-examples/taylor-bar/in.taylor-bar (rod axis z, anvil at z = 0):
+at heights z above the impact face.  A computed profile is made from a final dump of
+examples/taylor-bar/in.taylor-bar (rod axis z, anvil at z = 0): the faces at z_min -
+dx/2 and z_max + dx/2 (as the deck's L_f), the rod cut into slices of thickness dz
+(default dx) whose radius is the outer envelope ``max |(x, y) - axis| + dx/2`` (method
+"max", the default and the deck's D_f convention) or ``sqrt(V / (pi dz))`` of the
+particles' volume in the slice (method "area"); the axis is the centroid unless given.
+On lattice rods of the measured copper shape the envelope gives profile errors 0.069 /
+0.038 / 0.033 at dx = 0.95 / 0.48 / 0.25 mm, the area method 0.01-0.03
+(unittest/test_taylor_profile.py).
 
-* the impact face is at z_min - dx/2 and the rear face at z_max + dx/2 (each
-  particle stands for a cell of size dx, and the deck measures L_f = z_max - z_min
-  + dx the same way);
-* the rod is cut into slices of thickness dz (default dx) from the face; the
-  radius of a slice is either
-  - ``max_i |(x_i, y_i) - axis| + dx/2`` over the particles whose centres are in the
-    slice (method "max", the default): the outer envelope, which is what a profile
-    gauge or a shadowgraph of the recovered rod records, and the convention of the
-    deck's D_f = 2 max r + dx; or
-  - ``sqrt(V / (pi dz))`` (method "area"): the radius of the circle with the
-    cross-section of the particles' volume in the slice, each particle being a cell
-    of volume dx^3 spread over [z_i - dx/2, z_i + dx/2] (plastic flow keeps the
-    volume, so a layer squeezed axially shows the larger area it has spread to).
-  Measured on rods of the measured copper shape sampled on lattices (the cells
-  whose centres lie inside the shape, unittest/test_taylor_profile.py), the
-  envelope gives profile errors 0.069 / 0.038 / 0.033 at dx = 0.95 / 0.48 / 0.25 mm
-  (the outermost centres of a fine lattice lie close to the surface, so "+ dx/2"
-  overshoots by up to dx/2), the area method 0.01-0.03.  On the SPH rods of
-  in.taylor-bar the envelope is the smoother of the two: the particles of the
-  mushroom's lip spread apart, so the area of the first slices is below their
-  envelope (by ~1 mm in radius at the impact face of the copper rod);
-* the axis is the centroid of x and y unless given.
+The profile error is the area between the curves over the measured area,
+E = int_0^Z |r_c - r_m| dz / int_0^Z r_m dz, Z = max(L_c, L_m), both curves linear
+between their points, the computed one constant to z = 0 and to L_c, r = 0 beyond a
+rod's end (a length error counts as missing or extra area); the radius errors are
+also given at z = 0, 2, 5 and 10 mm.  Lengths in mm; dump positions in m (``scale``).
 
-The profile error is the area between the computed and the measured curves over
-the measured area,
-
-    E = int_0^Z |r_c(z) - r_m(z)| dz / int_0^Z r_m(z) dz,   Z = max(L_c, L_m),
-
-with both curves linear between their points, the computed one held constant
-from its first slice down to z = 0 and from its last slice up to L_c, and r = 0
-beyond a rod's end (so a length error counts as the missing or extra area).
-The radius errors r_c - r_m are also given at z = 0, 2, 5 and 10 mm.
-
-Lengths are in mm throughout; dump positions in m are converted with ``scale``.
-
-    python -m lammps_dsph taylor-profile out/final.dump --material copper --dx 0.0009525 \\
-        [--plot profile.png]
+    python -m lammps_dsph taylor-profile out/final.dump --material copper --dx 0.0009525
 """
 
 from __future__ import annotations
@@ -56,6 +32,7 @@ import numpy as np
 
 from ..dumps import read_frame
 from ..session import repo_root
+from .plots import decorate, save
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
 
@@ -202,8 +179,7 @@ def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, tit
         z = np.concatenate([[0.0], prof.z_mm, [prof.length_mm]])
         r = np.concatenate([[prof.r_mm[0]], prof.r_mm, [prof.r_mm[-1]]])
         ax.plot(r, z, "-", lw=1.1, label=prof.label)
-    ax.set_xlabel("r (mm)")
-    ax.set_ylabel("z above the impact face (mm)")
+    decorate(ax, "r (mm)", "z above the impact face (mm)", grid="")
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.set_aspect("equal")
@@ -212,8 +188,7 @@ def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, tit
     if title:
         ax.set_title(title, fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    save(fig, path, 130)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

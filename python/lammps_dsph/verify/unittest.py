@@ -1,18 +1,15 @@
 """LAMMPS-style YAML regression tests for the SPH-DSPH styles, on the wheel.
 
-A test is two files of the same name.  unittest/force-styles/tests/NAME.yaml, in
-the format of LAMMPS's own unittest/force-styles (run in-tree by test_pair_style
-or test_fix_timestep), names the input file, the force field and the commands
-around them.  unittest/sph-dsph/tests/NAME.yaml holds the package's references
-(also checked in-tree by the package's tester, test_sph_dsph): per-atom values
-of the SPH state at step 0 (`init_*`) and after 4 steps (`run_*`).  The protocol
-is that of the LAMMPS testers: `run 0`, then 4 steps, with `fix nve` added when
-fix sph/solid has `motion no` (test_pair_style adds it; the trajectory is that
-of fix sph/solid alone).  ``check(path)`` reruns a test in several ways
-(newton on/off, threads, 1/2/4 MPI ranks, restart, data file, replicate) and
-compares with the references; ``generate(path)`` (``python -m
-lammps_dsph.unittest --generate FILE``) writes the references — a deliberate
-act, never part of ``make test``.
+A test is two files of the same name: unittest/force-styles/tests/NAME.yaml, in the
+format of LAMMPS's unittest/force-styles (input file, force field, commands around
+them; run in-tree by test_pair_style or test_fix_timestep), and
+unittest/sph-dsph/tests/NAME.yaml, the package's references (per-atom SPH state at
+step 0, `init_*`, and after 4 steps, `run_*`; checked in-tree by test_sph_dsph too).
+The protocol is the LAMMPS testers': `run 0`, then 4 steps, with `fix nve` added when
+fix sph/solid has `motion no`.  ``check(path)`` reruns a test in several ways (newton
+on/off, threads, 1/2/4 MPI ranks, restart, data file, replicate) against the
+references; ``generate(path)`` (``python -m lammps_dsph unittest --generate FILE``)
+writes them, a deliberate act, never part of ``make test``.
 """
 
 from __future__ import annotations

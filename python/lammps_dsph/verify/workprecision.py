@@ -12,7 +12,7 @@ from typing import TypeVar
 import numpy as np
 
 from ..runs import Run
-from .plots import pyplot
+from .plots import decorate, pyplot, save
 
 FLOOR = 1e-16        # an error of exactly 0 is plotted at this value
 PEERS = ("smd/ulsph (MACHDYN)",)
@@ -101,15 +101,13 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
     axes[0].set_xlabel("run time (s)")
     axes[1].set_xlabel(spec.spacing_label if spec else "particle spacing")
     for ax in axes:
-        ax.set_ylabel(f"{error.replace('_', ' ')} error")
-        ax.grid(alpha=0.3, which="both")
+        decorate(ax, "", f"{error.replace('_', ' ')} error", grid="both")
         if ax.get_legend_handles_labels()[0]:   # no completed run: no legend
             ax.legend(fontsize=7)
     axes[0].set_title(f"{problem}: work-precision (labels: resolution)", fontsize=9)
     axes[1].set_title(f"{problem}: convergence (exact 0 plotted at {FLOOR:g})", fontsize=9)
     name = f"{problem}-{error}.png"
-    fig.savefig(os.path.join(folder, name), dpi=100)
-    plt.close(fig)
+    save(fig, os.path.join(folder, name))
     names.append(name)
     hist = [r for r in rows if r.problem == problem and r.history and r.completed]
     if hist:
@@ -120,12 +118,9 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
                         "--" if scheme in PEERS else "-", label=f"{scheme}, n={finest.n}")
         ax.set_xlabel(spec.history_xlabel if spec and spec.history_xlabel else "simulated time t / (2L/c_L)")
         ax.set_ylabel(spec.history_label if spec and spec.history_label else "|striker mean velocity - exact| / v")
-        ax.set_title(f"{problem}: error against simulated time", fontsize=9)
-        ax.legend(fontsize=7)
-        ax.grid(alpha=0.3)
+        decorate(ax, "", "", f"{problem}: error against simulated time", legend=7, fontsize=9)
         name = f"{problem}-history.png"
-        fig.savefig(os.path.join(folder, name), dpi=100)
-        plt.close(fig)
+        save(fig, os.path.join(folder, name))
         names.append(name)
     return names
 
