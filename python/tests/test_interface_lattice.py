@@ -18,10 +18,11 @@ assert, with the growth rate of the largest speed per acoustic time dx/c_L
 from __future__ import annotations
 
 import pytest
-from lammps_dsph.verify.interface_lattice import LOADS, MODES, NOISE, OPTIONS, Option, run_stack
+from lammps_dsph.verify.common import Variant
+from lammps_dsph.verify.interface_lattice import LOADS, MODES, NOISE, OPTIONS, run_stack
 
 DEFAULT, FORMER = OPTIONS[0], OPTIONS[1]
-ONE_BODY = Option("default, one body", bonded=True)
+ONE_BODY = Variant("default, one body", variables={"bonded": 1})
 STEPS = 8000
 # the measured noise of a neutral run's rate over 8000 steps is a few 1e-5 per dx/c_L;
 # the former default's transverse mode grows at 5e-2

@@ -22,14 +22,15 @@ hourglass 0.5 (1, 0) +0.002; the default's (1, 0) at CFL 0.3 / 0.15 / 0.075: 0.0
 from __future__ import annotations
 
 import pytest
-from lammps_dsph.verify.tension_lattice import OPTIONS, Mode, Option, run_mode
+from lammps_dsph.verify.common import Variant
+from lammps_dsph.verify.tension_lattice import OPTIONS, Mode, run_mode
 
 COLUMNS = Mode(1.0, 0.0)
 DIAGONAL = Mode(0.5, 0.5)
 
 
-def _option(name: str) -> Option:
-    return next(o for o in OPTIONS if o.name == name)
+def _option(name: str) -> Variant:
+    return next(o for o in OPTIONS if o.label == name)
 
 
 def _growth(option: str, mode: Mode, strain: float = 1e-3, cfl: float = 0.3) -> float:

@@ -60,10 +60,6 @@ SCALING_SIZES = {3: (22, 46, 100), 2: (100, 316, 1000)}
 MPI_N = 46    # 97,336 particles
 
 
-def deck(name: str = "in.bench") -> str:
-    return os.path.join(repo_root(), "bench", name)
-
-
 @dataclass
 class Sample:
     """What one run measured: the last run loop, its breakdown, neighbours, memory."""
@@ -109,7 +105,8 @@ def sample(run: Run) -> Sample | None:
 def measure(progress: Progress, what: str, variables: Mapping[str, str], nprocs: int = 1,
             args: Sequence[str] = (), name: str = "in.bench") -> tuple[Run, Sample | None]:
     progress.step(what)
-    run = run_deck(deck(name), variables, nprocs=nprocs, args=args, require=(), label=what)
+    run = run_deck(os.path.join(repo_root(), "bench", name), variables, nprocs=nprocs, args=args, require=(),
+                   label=what)
     s = sample(run)
     progress.note(f"FAILED: {run.error}" if s is None else
                   f"{s.psteps_per_s / 1e6:7.3f} M particle-steps/s, loop {s.time:.2f} s")

@@ -11,7 +11,6 @@ at an interface between two types (two bodies pressed together).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import re
@@ -22,26 +21,17 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..runs import run_deck
-from ..session import repo_root
+from .common import Variant, deck_path, example_dir, write_json
 
 HISTORY = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U", "time", "vmax")
 NOISE_SPEED = 1.5e-14   # m/s, the largest speed of the deck's velocity create 1e-9 K
 LINEAR_LIMIT = 1e-6     # m/s: the fit ends where the largest speed first reaches it
 
 
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "interface-lattice", "in.interface-lattice")
-
-
-@dataclass(frozen=True)
-class Option:
-    """A scheme of examples/common/in.schemes and pair_style keywords added to it."""
-
-    name: str
-    scheme: str = "dsph"
-    pairx: str = ""
-    visc: str = "viscosity 0.5 0.5 0.1"
-    bonded: bool = False      # pair_coeff 1 2 interface continuous: one body, no contact
+# the deck's variables an option (a Variant) may set: the viscosity keywords, and
+# bonded 1 for pair_coeff 1 2 interface continuous (one body, no contact)
+DEFAULT_VISC = "viscosity 0.5 0.5 0.1"
+NO_VISC = {"visc": ""}
 
 
 @dataclass(frozen=True)
@@ -93,21 +83,21 @@ MODES = (NOISE, Perturbation("(0, 1) u_x", 0.0, 1.0, "x"), Perturbation("(0, 1) 
          Perturbation("(1, 0) u_x", 1.0, 0.0, "x"), Perturbation("(1, 0) u_y", 1.0, 0.0, "y"),
          Perturbation("(1, 1) u_x", 1.0, 1.0, "x"), Perturbation("(0.5, 0.5) u_y", 0.5, 0.5, "y"))
 OPTIONS = (
-    Option("default"),
-    Option("default, interface_strain same (the default until 2026-12-24)", pairx="interface_strain same"),
-    Option("interface contact", "dsph_contact"),
-    Option("interface paper", "dsph_paper_interface"),
-    Option("SPH estimates, riemann interface", pairx="scheme density sph scheme strain sph momentum_correction no"),
-    Option("SPH (paper interface)", "sph"),
-    Option("SPH, contact interface", "sph_contact"),
-    Option("CSPM (paper interface)", "cspm"),
-    Option("paper's DSPH", "paper_dsph"),
-    Option("paper's SPH", "paper_sph"),
-    Option("default, momentum_correction no", pairx="momentum_correction no"),
-    Option("default, reconstruction no", pairx="reconstruction no"),
-    Option("default, no viscosity", visc=""),
-    Option("default, no viscosity, one body (types bonded)", visc="", bonded=True),
-    Option("default, hourglass 0.5", pairx="hourglass 0.5"),
+    Variant("default"),
+    Variant("default, interface_strain same (the default until 2026-12-24)", pairx="interface_strain same"),
+    Variant("interface contact", "dsph_contact"),
+    Variant("interface paper", "dsph_paper_interface"),
+    Variant("SPH estimates, riemann interface", pairx="scheme density sph scheme strain sph momentum_correction no"),
+    Variant("SPH (paper interface)", "sph"),
+    Variant("SPH, contact interface", "sph_contact"),
+    Variant("CSPM (paper interface)", "cspm"),
+    Variant("paper's DSPH", "paper_dsph"),
+    Variant("paper's SPH", "paper_sph"),
+    Variant("default, momentum_correction no", pairx="momentum_correction no"),
+    Variant("default, reconstruction no", pairx="reconstruction no"),
+    Variant("default, no viscosity", variables=NO_VISC),
+    Variant("default, no viscosity, one body (types bonded)", variables={**NO_VISC, "bonded": 1}),
+    Variant("default, hourglass 0.5", pairx="hourglass 0.5"),
 )
 LOADS = (
     Load("Cu | Cu, 300 MPa"),
@@ -136,24 +126,24 @@ def growth_rate(time: np.ndarray, vmax: np.ndarray, dx_cl: float, limit: float =
     return float(math.log(late.max() / early.max()) / span)
 
 
-def run_stack(option: Option, load: Load, perturbation: Perturbation = NOISE, nsteps: int = 20000,
+def run_stack(option: Variant, load: Load, perturbation: Perturbation = NOISE, nsteps: int = 20000,
               cfl: float = 0.3, adaptive: bool = False, nprocs: int = 1, every: int = 50,
               variables: dict[str, object] | None = None) -> StackRun:
     """One run of the deck and its growth rate."""
-    values: dict[str, object] = {"scheme": option.scheme, "pairx": f"{option.pairx} {load.pairx}".strip(),
-                                 "visc": option.visc, "mat2": load.mat2, "pressure": load.pressure,
-                                 "dim": load.dim, "ncol": load.ncol, "nrow": load.nrow, "nsteps": nsteps,
-                                 "cfl": cfl, "adaptive": int(adaptive), "every": every,
-                                 "bonded": int(option.bonded), **perturbation.variables(), **(variables or {})}
-    run = run_deck(deck_path(), values, history=HISTORY, nprocs=nprocs,
-                   label=f"{option.name} | {load.name} | {perturbation.name}")
+    values: dict[str, object] = {"visc": DEFAULT_VISC, "bonded": 0, **option.deck_variables(),
+                                 "pairx": f"{option.pairx} {load.pairx}".strip(), "mat2": load.mat2,
+                                 "pressure": load.pressure, "dim": load.dim, "ncol": load.ncol, "nrow": load.nrow,
+                                 "nsteps": nsteps, "cfl": cfl, "adaptive": int(adaptive), "every": every,
+                                 **perturbation.variables(), **(variables or {})}
+    run = run_deck(deck_path("interface-lattice"), values, history=HISTORY, nprocs=nprocs,
+                   label=f"{option.label} | {load.name} | {perturbation.name}")
     h = run.history
     found = re.search(r"^STACK dx/cl ([-+0-9.eE]+)", run.text, re.M)
     nan = math.nan
     ok = bool(h.get("step") is not None and len(h["step"]) and found)
     growth = growth_rate(np.asarray(h["time"]), np.asarray(h["vmax"]), float(found.group(1))) \
         if ok and found else nan
-    return StackRun(option=option.name, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
+    return StackRun(option=option.label, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
                     nsteps=nsteps, completed=run.completed, error=run.error, growth=growth,
                     vmax_end=float(h["vmax"][-1]) if ok else nan,
                     vmax_peak=float(np.max(h["vmax"])) if ok else nan,
@@ -200,12 +190,11 @@ def measure(outdir: str, nsteps: int = 12000, workers: int = 2, long_steps: int 
     out.update(loads=[asdict(r) for r in loads], modes=[asdict(r) for r in modes],
                time_steps=[asdict(r) for r in steps], adaptive=[asdict(r) for r in adaptive],
                long=[asdict(r) for r in longs])
-    with open(os.path.join(outdir, "results.json"), "w") as fh:
-        json.dump(out, fh, indent=1)
+    write_json(os.path.join(outdir, "results.json"), out)
     print("\nEvery option on every load (noise), growth rate per dx/c_L (largest speed at the end, m/s):")
-    print("\n".join(table(loads, [o.name for o in OPTIONS], [ld.name for ld in LOADS], "option", "load", "option")))
+    print("\n".join(table(loads, [o.label for o in OPTIONS], [ld.name for ld in LOADS], "option", "load", "option")))
     print("\nOne mode at a time, Cu | Cu 300 MPa:")
-    print("\n".join(table(modes, [default.name, former.name], [m.name for m in MODES[1:]], "option",
+    print("\n".join(table(modes, [default.label, former.label], [m.name for m in MODES[1:]], "option",
                           "perturbation", "option")))
     for r in steps + adaptive:
         print(f"{r.option} | {r.load} | cfl {r.cfl}{' fix sph/solid/dt' if r.adaptive else ''}: {cell(r)}")
@@ -215,7 +204,7 @@ def measure(outdir: str, nsteps: int = 12000, workers: int = 2, long_steps: int 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "interface-lattice"))
+    parser.add_argument("--out", default=str(example_dir("interface-lattice")))
     parser.add_argument("--steps", type=int, default=12000, help="steps of each run of the tables")
     parser.add_argument("--workers", type=int, default=2, help="runs at a time")
     parser.add_argument("--long-steps", type=int, default=100000, help="steps of the long runs")

@@ -13,7 +13,6 @@ E0)/E0| and |(L - L0)/L0| over the run, and the final ones.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from collections.abc import Sequence
@@ -22,7 +21,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
-from ..session import repo_root
+from .common import Variant, deck_path, example_dir, write_json
 from .plots import pyplot, save
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
@@ -30,25 +29,9 @@ R_DISK = 0.01      # m, the deck's radius
 V_RIM = 100.0      # m/s
 
 
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "spinning-disk", "in.spinning-disk")
-
-
-@dataclass(frozen=True)
-class Variant:
-    """A scheme of the table (examples/common/in.schemes) and more pair_style keywords."""
-
-    name: str
-    scheme: str
-    pairx: str
-    label: str
-
-
-VARIANTS = (
-    Variant("default", "dsph", "", "default (corrected force, bounded B)"),
-    Variant("uncorrected_force", "dsph", "momentum_correction no", "DSPH estimates, uncorrected force"),
-    Variant("sph", "sph", "", "SPH estimates and force"),
-)
+VARIANTS = (Variant("default"), Variant("uncorrected_force", pairx="momentum_correction no"), Variant("sph", "sph"))
+TITLES = {"default": "default (corrected force, bounded B)",
+          "uncorrected_force": "DSPH estimates, uncorrected force", "sph": "SPH estimates and force"}
 
 
 @dataclass
@@ -71,18 +54,16 @@ class DiskRun:
 def run_disk(variant: Variant, n: int = 20, cfl: float = 0.3, turns: float = 0.2,
              out_dir: str | None = None) -> tuple[DiskRun, Run]:
     """One run of the deck (R/dx = n) and its drifts."""
-    variables: dict[str, object] = {"dx": R_DISK / n, "cfl": cfl, "turns": turns, "scheme": variant.scheme,
-                                    "every": max(1, 5 * n // 20)}
-    if variant.pairx:
-        variables["pairx"] = variant.pairx
-    run = run_deck(deck_path(), variables, out_dir=out_dir, label=f"{variant.name} n={n} cfl={cfl}",
+    variables = {**variant.deck_variables(), "dx": R_DISK / n, "cfl": cfl, "turns": turns,
+                 "every": max(1, 5 * n // 20)}
+    run = run_deck(deck_path("spinning-disk"), variables, out_dir=out_dir, label=f"{variant.label} n={n} cfl={cfl}",
                    history=HISTORY)
     h = run.history
     done = run.completed and "energy_error" in h and len(h["energy_error"]) > 0
     nan = math.nan
     e = np.abs(h["energy_error"]) if done else np.array([nan])
     a = np.abs(h["angmom_error"]) if done else np.array([nan])
-    return DiskRun(variant=variant.name, n=n, cfl=cfl, turns=turns, completed=done, error=run.error,
+    return DiskRun(variant=variant.label, n=n, cfl=cfl, turns=turns, completed=done, error=run.error,
                    steps=run.steps, atoms=run.atoms, loop_time_s=round(run.loop_time, 3),
                    energy_error_max=float(np.max(e)), energy_error_final=float(h["energy_error"][-1]) if done else nan,
                    angmom_error_max=float(np.max(a)), angmom_error_final=float(h["angmom_error"][-1]) if done else nan,
@@ -127,22 +108,21 @@ def measure(outdir: str, quick: bool = False) -> dict[str, object]:
     runs: list[DiskRun] = []
     histories: list[tuple[str, Run]] = []
     for v in VARIANTS:
-        r, run = run_disk(v, 20, 0.3, turns, out_dir=os.path.join(outdir, "out", v.name))
+        r, run = run_disk(v, 20, 0.3, turns, out_dir=os.path.join(outdir, "out", v.label))
         runs.append(r)
-        histories.append((v.label, run))
+        histories.append((TITLES[v.label], run))
     series = [(10, 0.3), (40, 0.3), (20, 0.15), (20, 0.075)] if not quick else [(10, 0.3), (20, 0.15)]
     for n, cfl in series:
         runs.append(run_disk(VARIANTS[0], n, cfl, turns)[0])
     _figure(histories, os.path.join(outdir, "spinning-disk.png"))
     results: dict[str, object] = {"turns": turns, "runs": [asdict(r) for r in runs]}
-    with open(os.path.join(outdir, "results.json"), "w") as fh:
-        json.dump(results, fh, indent=1)
+    write_json(os.path.join(outdir, "results.json"), results)
     print("\n".join(_table(runs)))
     return results
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "spinning-disk"))
+    parser.add_argument("--out", default=str(example_dir("spinning-disk")))
     parser.add_argument("--quick", action="store_true", help="short runs (0.05 revolutions)")
 
 

@@ -12,7 +12,6 @@ is the scheme's own instability (no free surface, contact or geometry is involve
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from collections.abc import Sequence
@@ -21,7 +20,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import run_deck
-from ..session import repo_root
+from .common import Variant, deck_path, example_dir, write_json
 
 HISTORY = ("step", "kinetic", "energy_error")
 HFAC = 1.3              # h/dx, passed to the deck (the growth rate's unit uses it)
@@ -32,20 +31,6 @@ HFAC = 1.3              # h/dx, passed to the deck (the growth rate's unit uses 
 EARLY = (50, 150)
 LATE = (500, 600)
 CFL = 0.3
-
-
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "tension-lattice", "in.tension-lattice")
-
-
-@dataclass(frozen=True)
-class Option:
-    """A set of pair_style keywords added to the deck's scheme."""
-
-    name: str
-    scheme: str
-    pairx: str = ""
-    astress_eps: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -73,18 +58,25 @@ class ModeRun:
     energy_error_max: float
 
 
+DX = 0.001
+
+
+def astress(eps: float) -> dict[str, str]:
+    """The deck variable of Gray et al.'s artificial stress of epsilon eps (n 4, dp = dx)."""
+    return {"astress": f"artificial_stress {eps:g} 4 {DX:g}"}
+
+
 OPTIONS = (
-    Option("default", "dsph"),
-    Option("default, artificial stress 0.3", "dsph", astress_eps=0.3),
-    Option("default, artificial stress 1.0", "dsph", astress_eps=1.0),
-    Option("default, hourglass 0.5", "dsph", "hourglass 0.5"),
-    Option("default, hourglass 0.5, artificial stress 0.3", "dsph", "hourglass 0.5", 0.3),
-    Option("default, hourglass 0.5, artificial stress 1.0", "dsph", "hourglass 0.5", 1.0),
-    Option("SPH", "sph"),
-    Option("SPH, artificial stress 0.3", "sph", astress_eps=0.3),
+    Variant("default"),
+    Variant("default, artificial stress 0.3", variables=astress(0.3)),
+    Variant("default, artificial stress 1.0", variables=astress(1.0)),
+    Variant("default, hourglass 0.5", pairx="hourglass 0.5"),
+    Variant("default, hourglass 0.5, artificial stress 0.3", pairx="hourglass 0.5", variables=astress(0.3)),
+    Variant("default, hourglass 0.5, artificial stress 1.0", pairx="hourglass 0.5", variables=astress(1.0)),
+    Variant("SPH", "sph"),
+    Variant("SPH, artificial stress 0.3", "sph", variables=astress(0.3)),
 )
 MODES = (Mode(1.0, 0.0), Mode(0.5, 0.0), Mode(1.0, 1.0), Mode(0.5, 0.5), Mode(0.2, 0.0))
-DX = 0.001
 
 
 def window_max(steps: np.ndarray, kinetic: np.ndarray, window: tuple[int, int]) -> float:
@@ -107,22 +99,17 @@ def growth_rate(steps: np.ndarray, kinetic: np.ndarray, cfl: float) -> float:
     return math.log(k2 / k1) / (2.0 * span * cfl * HFAC)
 
 
-def run_mode(option: Option, mode: Mode, strain: float = 1e-3, cfl: float = CFL, nx: int = 40) -> ModeRun:
+def run_mode(option: Variant, mode: Mode, strain: float = 1e-3, cfl: float = CFL, nx: int = 40) -> ModeRun:
     """One run of the deck (nx x nx atoms, to the end of the window LATE) and its growth rate."""
     early, late = scaled(EARLY, cfl), scaled(LATE, cfl)
-    variables: dict[str, object] = {"scheme": option.scheme, "strain": strain, "kx": mode.kx,
-                                    "ky": mode.ky, "nsteps": late[1], "cfl": cfl, "dx": DX, "hfac": HFAC, "nx": nx,
-                                    "every": max(1, round(2 * CFL / cfl))}
-    if option.pairx:
-        variables["pairx"] = option.pairx
-    if option.astress_eps > 0.0:
-        variables["astress"] = f"artificial_stress {option.astress_eps:g} 4 {DX:g}"
-    run = run_deck(deck_path(), variables, label=f"{option.name} {mode.name} strain {strain:g}",
+    variables = {**option.deck_variables(), "strain": strain, "kx": mode.kx, "ky": mode.ky, "nsteps": late[1],
+                 "cfl": cfl, "dx": DX, "hfac": HFAC, "nx": nx, "every": max(1, round(2 * CFL / cfl))}
+    run = run_deck(deck_path("tension-lattice"), variables, label=f"{option.label} {mode.name} strain {strain:g}",
                    history=HISTORY)
     h = run.history
     done = run.completed and len(h.get("step", [])) > 0
     nan = math.nan
-    return ModeRun(option=option.name, mode=mode.name, strain=strain, completed=done, error=run.error,
+    return ModeRun(option=option.label, mode=mode.name, strain=strain, completed=done, error=run.error,
                    growth=growth_rate(h["step"], h["kinetic"], cfl) if done else nan,
                    kinetic_early=window_max(h["step"], h["kinetic"], early) if done else nan,
                    kinetic_late=window_max(h["step"], h["kinetic"], late) if done else nan,
@@ -137,17 +124,16 @@ def markdown(runs: Sequence[ModeRun], strain: float) -> list[str]:
     for option in OPTIONS:
         cells = []
         for m in modes:
-            row = [r for r in runs if r.option == option.name and r.mode == m and r.strain == strain]
+            row = [r for r in runs if r.option == option.label and r.mode == m and r.strain == strain]
             cells.append("–" if not row else ("stopped" if not row[0].completed else f"{row[0].growth:+.3f}"))
-        lines.append(f"| {option.name} | " + " | ".join(cells) + " |")
+        lines.append(f"| {option.label} | " + " | ".join(cells) + " |")
     return lines
 
 
 def measure(outdir: str, strains: Sequence[float] = (1e-3, 1e-2, -1e-3)) -> list[ModeRun]:
     """Every option and mode at each strain; writes results.json and prints the tables."""
     runs = [run_mode(o, m, s) for s in strains for o in OPTIONS for m in MODES]
-    with open(os.path.join(outdir, "results.json"), "w") as fh:
-        json.dump({"windows": [EARLY, LATE], "runs": [asdict(r) for r in runs]}, fh, indent=1)
+    write_json(os.path.join(outdir, "results.json"), {"windows": [EARLY, LATE], "runs": [asdict(r) for r in runs]})
     for s in strains:
         print(f"\nstrain {s:g} ({'tension' if s > 0 else 'compression'}): growth rate per dx/c_L")
         print("\n".join(markdown(runs, s)))
@@ -155,7 +141,7 @@ def measure(outdir: str, strains: Sequence[float] = (1e-3, 1e-2, -1e-3)) -> list
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "tension-lattice"))
+    parser.add_argument("--out", default=str(example_dir("tension-lattice")))
 
 
 def job(args: argparse.Namespace) -> int:

@@ -13,7 +13,6 @@ criterion's step is found by bisection (diffusion_margin).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import re
 import tempfile
@@ -23,7 +22,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
-from ..session import repo_root
+from .common import deck_path, example_dir, write_json
 from .leapfrog_limit import largest_correction, lattice_limit, operator_max_frequency
 from .reflogs import make_reference
 
@@ -36,7 +35,10 @@ PLAIN = 1e12                   # pair bmax for "no bound" (s = 1 unless lambda_m
 
 
 @dataclass(frozen=True)
-class Case:
+class ParticleSet:
+    """A linear elastic particle set of the deck: dimension, lattice points per edge,
+    boundary (p periodic, s free surfaces) and random displacement (in dx)."""
+
     name: str
     dim: int
     n: int
@@ -48,17 +50,16 @@ class Case:
 
 
 CASES = (
-    Case("square lattice, periodic", 2, 12, "p", 0.0),
-    Case("disordered (0.15 dx), periodic", 2, 12, "p", 0.15),
-    Case("square block, free surfaces", 2, 12, "s", 0.0),
-    Case("disordered block (0.1 dx), free surfaces", 2, 12, "s", 0.1),
-    Case("cubic lattice, periodic", 3, 6, "p", 0.0),
-    Case("disordered cube (0.1 dx), free surfaces", 3, 6, "s", 0.1),
+    ParticleSet("square lattice, periodic", 2, 12, "p", 0.0),
+    ParticleSet("disordered (0.15 dx), periodic", 2, 12, "p", 0.15),
+    ParticleSet("square block, free surfaces", 2, 12, "s", 0.0),
+    ParticleSet("disordered block (0.1 dx), free surfaces", 2, 12, "s", 0.1),
+    ParticleSet("cubic lattice, periodic", 3, 6, "p", 0.0),
+    ParticleSet("disordered cube (0.1 dx), free surfaces", 3, 6, "s", 0.1),
 )
 
 
-def deck_path() -> str:
-    return os.path.join(repo_root(), "examples", "time-step-limit", "in.time-step-limit")
+DECK = "time-step-limit"
 
 
 @dataclass
@@ -86,11 +87,11 @@ def positions(path: str, dim: int) -> np.ndarray:
     return np.loadtxt(path, skiprows=9)[:, 1:1 + dim]
 
 
-def measure_case(case: Case, bmax: float | None) -> Limit:
+def measure_case(case: ParticleSet, bmax: float | None) -> Limit:
     pair_bmax = PLAIN if bmax is None else bmax
     base = {**case.variables(), "bmax": str(pair_bmax)}
     with tempfile.TemporaryDirectory(prefix="dsph-dtlimit-") as out:
-        probe = run_deck(deck_path(), {**base, "steps": 0, "dt": 0.01}, out_dir=out,
+        probe = run_deck(deck_path(DECK), {**base, "steps": 0, "dt": 0.01}, out_dir=out,
                          require=("positions.txt",))
         if not probe.completed:
             raise RuntimeError(f"{case.name}: {probe.error}")
@@ -100,7 +101,7 @@ def measure_case(case: Case, bmax: float | None) -> Limit:
     omega = operator_max_frequency(x, box, MASS * ones, RHO * ones, H, BULK, SHEAR, bmax=bmax)
     dt = 2.0 / omega
     lam = largest_correction(x, box, (MASS / RHO) * ones, H, bmax)
-    runs = [run_deck(deck_path(), {**base, "steps": STEPS, "dt": f * dt}, require=())
+    runs = [run_deck(deck_path(DECK), {**base, "steps": STEPS, "dt": f * dt}, require=())
             for f in (BELOW, ABOVE)]
     ratio = [(_printed(r, "END") / _printed(r, "START")) if r.completed else float("nan") for r in runs]
     return Limit(case.name, "2" if bmax is not None else "none", len(x), omega * H / C_LONG, dt, lam,
@@ -123,22 +124,22 @@ class Margin:
     unstable: float                # the smallest found unstable
 
 
-def stable_at(case: Case, kappa: float, dt: float) -> bool:
+def stable_at(case: ParticleSet, kappa: float, dt: float) -> bool:
     """600 steps at the fixed step dt complete with K + E_el bounded (< 10x the start)."""
-    run = run_deck(deck_path(), {**case.variables(), "kappa": kappa, "steps": STEPS, "dt": dt}, require=())
+    run = run_deck(deck_path(DECK), {**case.variables(), "kappa": kappa, "steps": STEPS, "dt": dt}, require=())
     return run.completed and _printed(run, "END") < 10.0 * _printed(run, "START")
 
 
-def criterion_step(case: Case, kappa: float) -> float:
+def criterion_step(case: ParticleSet, kappa: float) -> float:
     """fix sph/solid/dt's step at cfl 1 on the set-up state."""
-    run = run_deck(deck_path(), {**case.variables(), "kappa": kappa, "steps": 0, "criterion": "yes"},
+    run = run_deck(deck_path(DECK), {**case.variables(), "kappa": kappa, "steps": 0, "criterion": "yes"},
                    require=())
     if not run.completed:
         raise RuntimeError(f"{case.name}, kappa {kappa}: {run.error}")
     return _printed(run, "CRITERION")
 
 
-def diffusion_margin(case: Case, kappa: float) -> Margin:
+def diffusion_margin(case: ParticleSet, kappa: float) -> Margin:
     """Bisection, between MARGIN_LO and MARGIN_HI times the criterion's step, of where
     the code becomes unstable."""
     dt = criterion_step(case, kappa)
@@ -191,16 +192,15 @@ def measure(out: str) -> dict[str, object]:
     margins = [asdict(diffusion_margin(case, kappa)) for case in DIFFUSION_CASES for kappa in KAPPAS]
     results: dict[str, object] = {"below": BELOW, "above": ABOVE, "steps": STEPS, "h_over_dx": H,
                                   "lattice": lattice_table(), "limits": limits, "diffusion": margins}
-    with open(os.path.join(out, "results.json"), "w") as fh:
-        json.dump(results, fh, indent=1)
-    make_reference(deck_path(), "time-step-limit", {"bnd": "s", "jitter": "0.1", "dt": "1.0"})
+    write_json(os.path.join(out, "results.json"), results)
+    make_reference(deck_path(DECK), "time-step-limit", {"bnd": "s", "jitter": "0.1", "dt": "1.0"})
     print(markdown(results))
     print(diffusion_markdown(margins))
     return results
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default=os.path.join(repo_root(), "examples", "time-step-limit"))
+    parser.add_argument("--out", default=str(example_dir(DECK)))
 
 
 def job(args: argparse.Namespace) -> int:
