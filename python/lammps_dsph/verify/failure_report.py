@@ -21,13 +21,16 @@ def _load(case: str) -> dict[str, Any] | None:
     return data
 
 
+def _head(title: str, intro: str, columns: str) -> list[str]:
+    """A subsection's title, its sentence and the head of its table (columns: 'a | b')."""
+    return [f"### {title}", "", intro, "", f"| {columns} |", "|" + "---|" * (columns.count("|") + 1)]
+
+
 def _spall(data: dict[str, Any]) -> list[str]:
-    lines = ["### Spall (symmetric plate impact, 1D strain; examples/spall)", "",
-             "Flat flyer: the first failure against the acoustic answer (t = 3 d/c_L at x = d); ramp "
-             "flyer: the spall strength from the free-surface pull-back, ρ0 c_L Δu / 2, against the input "
-             "limit (400 MPa).", "",
-             "| flyer | series | n | cfl | t error | x error | pull-back / limit − 1 | wall (s) |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = _head("Spall (symmetric plate impact, 1D strain; examples/spall)",
+                  "Flat flyer: the first failure against the acoustic answer (t = 3 d/c_L at x = d); ramp flyer: "
+                  "the spall strength from the free-surface pull-back, ρ0 c_L Δu / 2, against the input limit "
+                  "(400 MPa).", "flyer | series | n | cfl | t error | x error | pull-back / limit − 1 | wall (s)")
     for r in data.get("runs", []):
         flat = r["profile"] == "flat"
         terr = f"{r['t_first_failure'] / 3.0 - 1.0:+.2%}" if flat else "–"
@@ -39,21 +42,18 @@ def _spall(data: dict[str, Any]) -> list[str]:
 
 
 def _jc(data: dict[str, Any]) -> list[str]:
-    lines = ["### Johnson-Cook ductile failure (bar in tension; examples/jc-tension)", "",
-             "The equivalent plastic strain at failure against ε_f(η = 1/3) of the Johnson-Cook formula.", "",
-             "| series | ny | cfl | ε_p at failure | ε_f(1/3) | error | wall (s) |",
-             "|---|---|---|---|---|---|---|"]
-    for r in data.get("runs", []):
-        lines.append(f"| {r.get('series', '')} | {int(r['ny'])} | {r['cfl']:g} | {r['epsp_fail']:.4f} | "
-                     f"{r['epsf_exact']:.4f} | {r['error']:+.1%} | {r['wall_s']:.1f} |")
-    return [*lines, ""]
+    lines = _head("Johnson-Cook ductile failure (bar in tension; examples/jc-tension)",
+                  "The equivalent plastic strain at failure against ε_f(η = 1/3) of the Johnson-Cook formula.",
+                  "series | ny | cfl | ε_p at failure | ε_f(1/3) | error | wall (s)")
+    rows = [f"| {r.get('series', '')} | {int(r['ny'])} | {r['cfl']:g} | {r['epsp_fail']:.4f} | "
+            f"{r['epsf_exact']:.4f} | {r['error']:+.1%} | {r['wall_s']:.1f} |" for r in data.get("runs", [])]
+    return [*lines, *rows, ""]
 
 
 def _fragments(data: dict[str, Any]) -> list[str]:
-    lines = ["### Brittle fragmentation (Grady-Kipp flaws; examples/brittle-rod)", "",
-             "Mean fragment size (all seeds) against Grady's survival-statistics size.", "",
-             "| strain rate (1/s) | fragments | mean size (mm) | predicted (mm) | ratio |",
-             "|---|---|---|---|---|"]
+    lines = _head("Brittle fragmentation (Grady-Kipp flaws; examples/brittle-rod)",
+                  "Mean fragment size (all seeds) against Grady's survival-statistics size.",
+                  "strain rate (1/s) | fragments | mean size (mm) | predicted (mm) | ratio")
     summary = data.get("summary", {})
     for rate in ("1000", "4000"):
         s = summary.get(rate)

@@ -1,19 +1,11 @@
-"""The elastic-plastic piston (examples/piston) measured against its exact answer.
+"""The elastic-plastic piston (examples/piston) measured against its exact answer
+(lammps_dsph.verify.piston): a resolution series, a time-step series and variants of
+examples/piston/in.piston; from the per-column profile of the target at the final time,
+the plateau stresses (HEL and plastic) and velocities (means over the central half of
+each exact plateau), both front positions (where sigma_xx crosses the midpoint between
+the plateaus on either side) against the exact D t, and the wall time of each run.
 
-Runs examples/piston/in.piston at a resolution series and a time-step series,
-reads the per-column profile of the target at the final time, and measures
-
-* the plateau stresses (elastic precursor = HEL, plastic) and velocities: means over
-  the columns inside the central half of each exact plateau;
-* both front positions: where sigma_xx crosses the midpoint between the measured
-  plateaus on either side of the front (the rightmost crossing, linear
-  interpolation between columns), against the exact D t;
-* the wall time of each run.
-
-    python -m lammps_dsph piston [--quick] [--out examples/piston]
-
-writes results.json (named metrics of every run) and piston.png (sigma_xx and u
-against x at each resolution over the exact profiles) into --out.
+    python -m lammps_dsph piston [--quick] [--exact] [--out examples/piston]
 """
 
 from __future__ import annotations

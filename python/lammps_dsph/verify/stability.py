@@ -21,7 +21,7 @@ import json
 import os
 import pathlib
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -108,21 +108,27 @@ def case_note(case: StabilityCase, m: Metrics) -> str:
             spacing += (f"; ring vx {_num(m, 'ring1_velocity_start'):.2f} → "
                         f"{_num(m, 'ring1_velocity_end'):.2f} m/s")
         return spacing
-    if case.name == "stiff-contrast" and "steel_velocity_end" in m:
-        return (f"steel vy {_num(m, 'steel_velocity_end'):.1f} m/s; max water p "
-                f"{_num(m, 'max_water_pressure_Pa') / 1e6:.0f} MPa")
-    if case.name == "whipple-shield" and "cloud_length_m" in m:
-        return (f"cloud L {1e3 * _num(m, 'cloud_length_m'):.1f} mm, W {1e3 * _num(m, 'cloud_width_m'):.1f} mm, "
-                f"front {_num(m, 'front_velocity_over_impact'):.2f} v0")
-    if case.name == "degenerate" and "all_finite" in m:
-        return "finite" if m["all_finite"] else "NaN"
-    if case.name == "interface-lattice" and "vmax_peak" in m:
-        return (f"max \\|v\\| {_num(m, 'vmax_peak'):.1e} m/s, growth {_num(m, 'growth_per_dx_over_cl'):+.4f} "
-                f"per dx/c_L")
-    if case.name == "resting-block" and "kinetic_ratio_late_to_early" in m:
-        return (f"K late/early {_num(m, 'kinetic_ratio_late_to_early'):.2f}, "
-                f"max \\|v\\| end {_num(m, 'vmax_end'):.1e} m/s")
+    key, note = NOTES.get(case.name, ("", _no_note))
+    return note(m) if key in m else ""
+
+
+def _no_note(m: Metrics) -> str:
     return ""
+
+
+# the case-specific column of the other cases: (the metric that must be there, the text)
+NOTES: dict[str, tuple[str, Callable[[Metrics], str]]] = {
+    "stiff-contrast": ("steel_velocity_end", lambda m: f"steel vy {_num(m, 'steel_velocity_end'):.1f} m/s; max water "
+                       f"p {_num(m, 'max_water_pressure_Pa') / 1e6:.0f} MPa"),
+    "whipple-shield": ("cloud_length_m", lambda m: f"cloud L {1e3 * _num(m, 'cloud_length_m'):.1f} mm, W "
+                       f"{1e3 * _num(m, 'cloud_width_m'):.1f} mm, front "
+                       f"{_num(m, 'front_velocity_over_impact'):.2f} v0"),
+    "degenerate": ("all_finite", lambda m: "finite" if m["all_finite"] else "NaN"),
+    "interface-lattice": ("vmax_peak", lambda m: f"max \\|v\\| {_num(m, 'vmax_peak'):.1e} m/s, growth "
+                          f"{_num(m, 'growth_per_dx_over_cl'):+.4f} per dx/c_L"),
+    "resting-block": ("kinetic_ratio_late_to_early", lambda m: f"K late/early "
+                      f"{_num(m, 'kinetic_ratio_late_to_early'):.2f}, max \\|v\\| end {_num(m, 'vmax_end'):.1e} m/s"),
+}
 
 
 def markdown_table(rows: Sequence[Row]) -> str:

@@ -94,12 +94,18 @@ def rings_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
     save(fig, path)
 
 
-def stiff_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-    plt = pyplot()
+def _grid(runs: Sequence[Run], width: float, height: float, extra: float = 0.0) -> tuple[Any, Any]:
+    """A figure of one panel per run, a column per scheme of the table."""
     ncol = len(SCHEMES)
     nrow = max(1, (len(runs) + ncol - 1) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.3 * ncol, 2.6 * nrow + 0.4), constrained_layout=True,
-                             squeeze=False)
+    fig, axes = pyplot().subplots(nrow, ncol, figsize=(width * ncol, height * nrow + extra),
+                                  constrained_layout=True, squeeze=False)
+    return fig, axes
+
+
+def stiff_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
+    ncol = len(SCHEMES)
+    fig, axes = _grid(runs, 3.3, 2.6, 0.4)
     for k, r in enumerate(runs):
         f = _last_frame(r)
         if f is not None:
@@ -109,11 +115,7 @@ def stiff_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
 
 
 def whipple_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-    plt = pyplot()
-    ncol = len(SCHEMES)
-    nrow = max(1, (len(runs) + ncol - 1) // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.0 * ncol, 4.0 * nrow), constrained_layout=True,
-                             squeeze=False)
+    fig, axes = _grid(runs, 4.0, 4.0)
     for ax in axes.flat[len(runs):]:
         ax.set_axis_off()
     for ax, r in zip(axes.flat, runs):

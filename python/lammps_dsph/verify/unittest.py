@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import os
+import pathlib
 import re
 import tempfile
 from collections.abc import Iterable, Sequence
@@ -52,11 +53,7 @@ class Literal(str):
     """A YAML block scalar."""
 
 
-def _literal(dumper: yaml.Dumper, data: str) -> yaml.ScalarNode:
-    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style="|")
-
-
-yaml.add_representer(Literal, _literal)
+yaml.add_representer(Literal, lambda dumper, data: dumper.represent_scalar("tag:yaml.org,2002:str", data, style="|"))
 
 
 @dataclass
@@ -163,14 +160,12 @@ def _output_lines(tag: str, cfg: Config) -> list[str]:
     return lines
 
 
-def _measure_lines() -> list[str]:
-    return ["compute dsph_pa all property/atom drho desph", "thermo_style custom step pe", "thermo 0"]
+MEASURE = ["compute dsph_pa all property/atom drho desph", "thermo_style custom step pe", "thermo 0"]
 
 
 def _run(deck: list[str], workdir: str, name: str, nprocs: int = 1, extra: Sequence[str] = ()) -> Run:
     path = os.path.join(workdir, name)
-    with open(path, "w") as fh:
-        fh.write("\n".join(deck) + "\n")
+    pathlib.Path(path).write_text("\n".join(deck) + "\n")
     run = run_deck(path, out_dir=workdir, nprocs=nprocs, timeout=300, args=extra, require=(), label=name)
     if not run.completed:
         raise RuntimeError(f"{name} failed: {run.error}")
@@ -198,11 +193,11 @@ def evaluate(cfg: Config, variant: str = "plain", workdir: str | None = None) ->
     newton = "off" if variant == "newton_off" else "on"
     extra = ["-sf", "omp", "-pk", "omp", "2"] if variant == "omp" else []
     steps = [*cfg.integrator(), f"run {RUN_STEPS} post no", *_output_lines("run", cfg)]
-    first = _setup_lines(cfg, newton, replicate=(variant == "replicate")) + _measure_lines() + \
+    first = _setup_lines(cfg, newton, replicate=(variant == "replicate")) + MEASURE + \
         ["run 0 post no"] + _output_lines("init", cfg)
     if variant == "restart":
         procs = [_run([*first, "write_restart mid.restart"], workdir, "in.first")]
-        second = ["read_restart mid.restart", *cfg.post(), *_measure_lines(), *steps]
+        second = ["read_restart mid.restart", *cfg.post(), *MEASURE, *steps]
         procs.append(_run(second, workdir, "in.second"))
     elif variant == "data":
         procs = [_run([*first, "write_data mid.data"], workdir, "in.first")]
@@ -212,7 +207,7 @@ def evaluate(cfg: Config, variant: str = "plain", workdir: str | None = None) ->
         if not cfg.data.get("input_coeffs"):
             second.append(f"variable pair_style index '{cfg.data['pair_style']}'")
         second += [*cfg.lines("pre_commands"), f"include {os.path.join(cfg.folder, cfg.data['input_file'])}",
-                   *cfg.coefficients(with_style=False), *cfg.post(), *_measure_lines(), *steps]
+                   *cfg.coefficients(with_style=False), *cfg.post(), *MEASURE, *steps]
         procs.append(_run(second, workdir, "in.second"))
     else:
         procs = [_run(first + steps, workdir, "in.deck", nprocs=nprocs, extra=extra)]
