@@ -355,7 +355,7 @@ def piston_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str
              "Y 90 MPa) driven at 20 m/s (examples/piston: the symmetry plane of a 40 m/s impact of "
              "two copper slabs).  The exact answer of the model is an elastic precursor shock to the "
              f"Hugoniot elastic limit, sigma_HEL = {sol.hel.sigma_xx / 1e6:.2f} MPa, followed by a "
-             f"plastic shock to sigma = {sol.plastic.sigma_xx / 1e6:.2f} MPa (lammps_dsph.piston: "
+             f"plastic shock to sigma = {sol.plastic.sigma_xx / 1e6:.2f} MPa (lammps_dsph.verify.piston: "
              "Rankine-Hugoniot jumps of the model, no linearisation).  Errors are relative to it; "
              "'window' is the mean over the central half of the exact precursor plateau, "
              "'flattest' the value where the profile is flattest between the fronts.", ""]

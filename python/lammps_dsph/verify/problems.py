@@ -3,8 +3,8 @@ measured against an answer that does not come from the code: the function tests 
 Yan, Xu & Zhang (2013) and their 2D/3D analogues; identical and bimaterial elastic bars
 (exact 1D-strain answers); separating blocks (exact answer: no stress); the Liu & Liu
 (2003) and Sod (1978) shock tubes against the exact Riemann solution (Toro 2009,
-lammps_dsph.riemann).  LAMMPS's own MACHDYN ``smd/ulsph`` runs the bars and the
-separating blocks side by side (lammps_dsph.machdyn).
+lammps_dsph.verify.riemann).  LAMMPS's own MACHDYN ``smd/ulsph`` runs the bars and the
+separating blocks side by side (lammps_dsph.verify.machdyn).
 
 Every run goes through lammps_dsph.runs; a run that fails is a FAILED row (its error
 line is the note), never an exception.  Row times are ``Run.time`` (LAMMPS loop time;

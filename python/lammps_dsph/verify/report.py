@@ -1,11 +1,11 @@
 """Error against run time: the verification report (``make report``,
 ``python -m lammps_dsph report [--quick] [--dt-series]``).
 
-For each verification problem (lammps_dsph.problems) and scheme, a series of
+For each verification problem (lammps_dsph.verify.problems) and scheme, a series of
 resolutions is run; each run's error is measured against an answer that does not come
 from the code, together with its run time (work-precision) and, where the exact answer
-is known in time, the error history against simulated time (lammps_dsph.workprecision).
-Then the sections of lammps_dsph.stability and lammps_dsph.taylor (with ``--dt-series``
+is known in time, the error history against simulated time (lammps_dsph.verify.workprecision).
+Then the sections of lammps_dsph.verify.stability and lammps_dsph.verify.taylor (with ``--dt-series``
 the Taylor bar's time-step series).  Writes report/index.md, results.json and PNG
 figures.  A run that fails is a FAILED row of its table; a section that fails is a
 FAILED section; neither stops the report.

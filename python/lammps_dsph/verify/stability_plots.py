@@ -1,4 +1,4 @@
-"""The figures of the stability table (lammps_dsph.stability): one per case, the
+"""The figures of the stability table (lammps_dsph.verify.stability): one per case, the
 energy error of every run, and the plate's period convergence."""
 
 from __future__ import annotations

@@ -50,7 +50,7 @@ def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
 
 def dt_plan(quick: bool) -> list[tuple[str, str, int]]:
     """(case, scheme, n) of the time-step series, each at the CFL factors of
-    lammps_dsph.timestep: quick, copper at 190 m/s with DSPH and SPH at n = 6; full, the
+    lammps_dsph.verify.timestep: quick, copper at 190 m/s with DSPH and SPH at n = 6; full, the
     same at n = 8 and, at the resolution of the targets (n = 12), copper and steel with
     the default."""
     if quick:

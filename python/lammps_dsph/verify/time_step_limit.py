@@ -1,6 +1,6 @@
 """The stability limit of the time step (examples/time-step-limit): for linear elastic
 particle sets, the largest frequency omega_max of the linearised scheme
-(lammps_dsph.leapfrog_limit, numpy) against the code run at a fixed time step just
+(lammps_dsph.verify.leapfrog_limit, numpy) against the code run at a fixed time step just
 below and just above 2/omega_max; and how the sound-speed criterion of fix
 sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.  With the pair
 style's stress_diffusion the criterion also carries the damped-leapfrog factor of the

@@ -1,5 +1,5 @@
 """Error against run time: the rows of the report's problems, their convergence slopes,
-Pareto fronts, tables, summaries and figures (lammps_dsph.report)."""
+Pareto fronts, tables, summaries and figures (lammps_dsph.verify.report)."""
 
 from __future__ import annotations
 
