@@ -31,10 +31,13 @@ def _by_id(session: Session, compute: str, ncols: int) -> Array:
 
 @dataclass
 class PaperSweep:
-    """Errors at particle 10 over the (x, y) displacements of particles 11 and 12."""
+    """Errors at the interface particle 10k of the 1D paper set-up refined by k over the
+    (x, y) displacements of particles 10k+1 and 10k+2 (in units of the spacing 1/k)."""
 
     xs: Array
     ys: Array
+    k: int = 1
+    natoms: int = 0
     value_error: dict[str, Array] = field(default_factory=dict)
     deriv_error: dict[str, Array] = field(default_factory=dict)
 
@@ -45,27 +48,30 @@ class PaperSweep:
         }
 
 
-def paper_sweep(deck: str, xs: Array, ys: Array) -> Measured[PaperSweep]:
-    """The eq (7)/(9) tests for every (x, y); exact value 100, exact derivative 10."""
+def paper_sweep(deck: str, xs: Array, ys: Array, k: int = 1) -> Measured[PaperSweep]:
+    """The eq (7)/(9) tests for every (x, y) at resolution k (in.function-tests -var k:
+    20k particles at spacing 1/k, particles 10k+1 and 10k+2 moved by x/k and y/k, the
+    estimates read at particle 10k, x = 10); exact value 100, exact derivative 10."""
 
     def measure(session: Session) -> PaperSweep:
-        out = PaperSweep(xs=np.asarray(xs), ys=np.asarray(ys))
+        out = PaperSweep(xs=np.asarray(xs), ys=np.asarray(ys), k=k, natoms=session.natoms())
         for s in ESTIMATES:
             out.value_error[s] = np.zeros((len(xs), len(ys)))
             out.deriv_error[s] = np.zeros((len(xs), len(ys)))
+        i10 = 10 * k
         for ix, dx in enumerate(xs):
             for iy, dy in enumerate(ys):
-                session.command(f"set atom 11 x {float(11.0 + dx)!r}")
-                session.command(f"set atom 12 x {float(12.0 + dy)!r}")
+                session.command(f"set atom {i10 + 1} x {float((i10 + 1 + dx) / k)!r}")
+                session.command(f"set atom {i10 + 2} x {float((i10 + 2 + dy) / k)!r}")
                 session.run(0, post=False)
-                value = _by_id(session, "value", 7)[9]
-                deriv = _by_id(session, "deriv", 7)[9]
-                for k, s in enumerate(ESTIMATES):
-                    out.value_error[s][ix, iy] = value[k] - 100.0
-                    out.deriv_error[s][ix, iy] = deriv[3 + k] - 10.0
+                value = _by_id(session, "value", 7)[i10 - 1]
+                deriv = _by_id(session, "deriv", 7)[i10 - 1]
+                for c, s in enumerate(ESTIMATES):
+                    out.value_error[s][ix, iy] = value[c] - 100.0
+                    out.deriv_error[s][ix, iy] = deriv[3 + c] - 10.0
         return out
 
-    return run_inprocess(deck, {}, measure, label="function tests, paper sweep")
+    return run_inprocess(deck, {"k": k}, measure, label=f"function tests 1D k={k}")
 
 
 @dataclass
@@ -118,41 +124,6 @@ def analogue(deck: str, dim: int, shape: str, seed: int = 4928, jitter: float = 
 
     return run_inprocess(deck, {"dim": dim, "shape": shape, "seed": seed, "jitter": jitter, "k": k}, measure,
                          label=f"function tests {dim}D {shape} k={k}")
-
-
-@dataclass
-class PaperPoint:
-    """Largest errors at the interface particle 10k of the 1D paper set-up refined by k."""
-
-    k: int
-    natoms: int
-    value_max_abs_error: dict[str, float]
-    deriv_max_abs_error: dict[str, float]
-
-
-def paper_resolution(deck: str, k: int, xs: Array, ys: Array) -> Measured[PaperPoint]:
-    """The eq (7)/(9) tests at resolution k (in.function-tests -var k): 20k particles at
-    spacing 1/k, particles 10k+1 and 10k+2 moved by x/k and y/k for every (x, y) of the
-    sweep, estimates read at particle 10k (x = 10; exact value 100, derivative 10)."""
-
-    def measure(session: Session) -> PaperPoint:
-        value_err = dict.fromkeys(ESTIMATES, 0.0)
-        deriv_err = dict.fromkeys(ESTIMATES, 0.0)
-        i10 = 10 * k
-        for dx in xs:
-            for dy in ys:
-                session.command(f"set atom {i10 + 1} x {float((i10 + 1 + dx) / k)!r}")
-                session.command(f"set atom {i10 + 2} x {float((i10 + 2 + dy) / k)!r}")
-                session.run(0, post=False)
-                value = _by_id(session, "value", 7)[i10 - 1]
-                deriv = _by_id(session, "deriv", 7)[i10 - 1]
-                for c, s in enumerate(ESTIMATES):
-                    value_err[s] = max(value_err[s], abs(value[c] - 100.0))
-                    deriv_err[s] = max(deriv_err[s], abs(deriv[3 + c] - 10.0))
-        return PaperPoint(k=k, natoms=session.natoms(), value_max_abs_error=value_err,
-                          deriv_max_abs_error=deriv_err)
-
-    return run_inprocess(deck, {"k": k}, measure, label=f"function tests 1D k={k}")
 
 
 def default_sweep_axes() -> tuple[Array, Array]:

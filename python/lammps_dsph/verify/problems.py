@@ -25,7 +25,7 @@ from ..dumps import Frame
 from ..inprocess import Measured, Session, run_inprocess
 from ..runs import Run, run_deck
 from .bars import L_BAR, BarResult, run_bars
-from .functiontests import ESTIMATES, analogue, paper_resolution
+from .functiontests import ESTIMATES, analogue, paper_sweep
 from .machdyn import LABEL as PEER
 from .machdyn import ULSPH_VON_MISES, run_bars_ulsph, separating_deck
 from .materials import ELASTIC, STEEL, impact_interface
@@ -250,16 +250,17 @@ def function_test_problems(root: str, ks_1d: Sequence[int], ks_nd: Sequence[int]
     rows: list[Row] = []
     for k in ks_1d:
         progress.step(f"function tests 1D k={k}")
-        run1, seconds, reps = timed(partial(paper_resolution, os.path.join(folder, "in.function-tests"), k,
-                                            *FT_SWEEP))
+        run1, seconds, reps = timed(partial(paper_sweep, os.path.join(folder, "in.function-tests"), *FT_SWEEP,
+                                            k=k))
         for est, name in ESTIMATE_LABELS.items():
             if run1.result is None:
                 rows.append(failed_row("function-tests-1d", name, k, 20 * k, run1.error, 1.0 / k))
                 continue
-            p = run1.result
+            p, m = run1.result, run1.result.max_errors()
             rows.append(Row("function-tests-1d", name, k, p.natoms, len(FT_SWEEP[0]) * len(FT_SWEEP[1]), seconds,
-                            {"value": p.value_max_abs_error[est] / 100.0,
-                             "gradient": p.deriv_max_abs_error[est] / 10.0}, True, "", {}, 1.0 / k, reps))
+                            {"value": m["value_eq7_max_abs_error"][est] / 100.0,
+                             "gradient": m["derivative_eq9_max_abs_error"][est] / 10.0}, True, "", {}, 1.0 / k,
+                            reps))
     for dim in (2, 3):
         problem = f"function-tests-{dim}d"
         for k in ks_nd:
