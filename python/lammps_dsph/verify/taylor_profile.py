@@ -9,7 +9,7 @@ dx/2 and z_max + dx/2 (as the deck's L_f), the rod cut into slices of thickness 
 particles' volume in the slice (method "area"); the axis is the centroid unless given.
 On lattice rods of the measured copper shape the envelope gives profile errors 0.069 /
 0.038 / 0.033 at dx = 0.95 / 0.48 / 0.25 mm, the area method 0.01-0.03
-(unittest/test_taylor_profile.py).
+(python/tests/test_taylor_profile.py).
 
 The profile error is the area between the curves over the measured area,
 E = int_0^Z |r_c - r_m| dz / int_0^Z r_m dz, Z = max(L_c, L_m), both curves linear
