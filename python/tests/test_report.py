@@ -40,7 +40,7 @@ def reads_the_report(test):
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):
-    from lammps_dsph import stability, taylor
+    from lammps_dsph.verify import stability, taylor
 
     quick_plan = [(case, scheme, TAYLOR_RESOLUTIONS) for case, scheme, _ in taylor.plan(True)]
 
