@@ -650,12 +650,12 @@ void PairSPHSolid::compute(int eflag, int vflag)
       if (plan_.yields) check_yield_surface();
       run_pass(&PairSPHSolid::repack_solid_atoms, nall);
     }
-    if (plan_.correction || plan_.ghost_velgrad || (plan_.vswitch > 0)) {
+    if (plan_.correction || plan_.ghost_velgrad || plan_.vswitch > 0) {
       // the neighbours' B for the corrected stress force, their L for the hourglass term
       // and the limited viscosity (Plan::ghost_velgrad), their viscosity switch
       forward_mode_ = 1;
       comm->forward_comm(this, (plan_.correction ? 6 : 0) + (plan_.ghost_velgrad ? 9 : 0) +
-                                   ((plan_.vswitch > 0) ? 1 : 0));
+                                   (plan_.vswitch > 0 ? 1 : 0));
       forward_mode_ = 0;
     }
     run_pass(momentum_fn_, inum);
@@ -754,7 +754,7 @@ int PairSPHSolid::pack_forward_comm(int n, int *list_, double *buf, int, int *)
         for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
       if (state)
         for (int k = 0; k < 9; ++k) buf[m++] = state[list_[i]][column(VELGRAD) + k];
-      if ((plan_.vswitch > 0)) buf[m++] = atoms_.vswitch[list_[i]];
+      if (plan_.vswitch > 0) buf[m++] = atoms_.vswitch[list_[i]];
     }
     return m;
   }
@@ -773,7 +773,7 @@ void PairSPHSolid::unpack_forward_comm(int n, int first, double *buf)
         for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];
       if (state)
         for (int k = 0; k < 9; ++k) state[i][column(VELGRAD) + k] = buf[m++];
-      if ((plan_.vswitch > 0)) atoms_.vswitch[i] = buf[m++];
+      if (plan_.vswitch > 0) atoms_.vswitch[i] = buf[m++];
     }
     return;
   }

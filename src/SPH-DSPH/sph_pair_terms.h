@@ -159,9 +159,9 @@ inline double monaghan_pi(double vr, double rsq, double h, double eta2, double a
 //   f = |div v| / (|div v| + |curl v| + eps c / h)     in [0, 1)
 // from the velocity gradient L^{ab} = dv^a/dx^b (row-major 3x3, D components used),
 // div v = tr L, curl v = (L_zy - L_yz, L_xz - L_zx, L_yx - L_xy).  Monaghan's Pi_ij is
-// scaled by (f_i + f_j)/2: ~1 in a compression front, ~0 in shear and in isochoric
-// (plastic) flow, where the constant-alpha form acts as a shear viscosity; eps c/h keeps
-// it 0 in a flow at rest.
+// scaled by (f_i + f_j)/2: ~1 in a compression front, 0 in a shear or a rotation, but ~1
+// in an irrotational straining flow with a small compression (see compression_factor);
+// eps c/h keeps it 0 in a flow at rest.
 template <int D> inline double balsara_factor(const double *l, double c, double h, double eps)
 {
   double div = 0.0;
