@@ -261,6 +261,9 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else if (key == "density_correction") {
       o.density_trace = pick({"matrix", "trace"}) == 1;
       iarg += 2;
+    } else if (key == "axisymmetric") {
+      o.axisymmetric = yesno() == 1;
+      iarg += 2;
     } else if (key == "amin") {
       need(2, "a value in [0,1)");
       o.amin = number(1);
@@ -272,7 +275,8 @@ void PairSPHSolid::settings(int narg, char **arg)
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
                  "viscosity_switch, hourglass, stress_diffusion, interface, "
                  "contact_velocity, interface_tension, interface_strain, artificial_stress, momentum, "
-                 "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin or density_correction",
+                 "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin, density_correction or "
+                 "axisymmetric",
                  STYLE, key);
     }
   }
@@ -392,6 +396,18 @@ void PairSPHSolid::init_style()
   if (!fix_) error->all(FLERR, "{}: fix sph/solid is not the SPH-DSPH fix", STYLE);
 
   make_plan();
+  if (!plan_.rz) axis_.clear();
+  if (plan_.rz) {
+    if (domain->dimension != 2)
+      error->all(FLERR, "{}: axisymmetric yes needs a 2D box (dimension 2: x = R >= 0 the distance "
+                 "from the axis, y = z along it); this box is {}D", STYLE, domain->dimension);
+    if (domain->xperiodic)
+      error->all(FLERR, "{}: axisymmetric yes needs a non-periodic x boundary (x = R is the distance "
+                 "from the axis at x = 0); use boundary f or s in x", STYLE);
+    if (!half_)
+      error->all(FLERR, "{}: axisymmetric yes needs pair_style sph/solid (a half neighbour list); "
+                 "sph/solid/omp does not support it", STYLE);
+  }
   update_kernels();
   select_passes();
 
@@ -487,6 +503,25 @@ void PairSPHSolid::make_plan()
       (p.summation || o.density == EST_SPH) && (!p.energy || o.energy == EST_SPH);
   // the viscosity switch reads the velocity gradient (a fluid asking for one leaves the
   // fused pass above)
+  p.rz = o.axisymmetric;
+  if (p.rz) {
+    // the hoop terms: the velocity gradient on every path, continuity in the form
+    // -rho div v (div v with v_r / R), the volume form of the stress force
+    p.fused_fluid = false;
+    if (p.summation)
+      error->all(FLERR, "{}: axisymmetric yes needs density continuity (a kernel sum in the "
+                 "meridional plane is not the density of the rings); got density {}", STYLE,
+                 p.interface_summation ? "interface_summation" : "summation");
+    if (p.sph_rho)
+      error->all(FLERR, "{}: axisymmetric yes needs scheme density cspm or dsph (drho/dt = -rho div v "
+                 "with the hoop rate v_r / R); got scheme density sph", STYLE);
+    if (!p.volume_form)
+      error->all(FLERR, "{}: axisymmetric yes needs momentum volume (the pair force on R sigma); got "
+                 "momentum standard", STYLE);
+    if (o.dim == 1)
+      error->all(FLERR, "{}: axisymmetric yes works on the 2D meridional plane; dim 1 contradicts it",
+                 STYLE);
+  }
   p.vswitch = p.viscosity ? o.viscosity_switch : 0;
   p.switch_eps = o.switch_eps > 0.0 ? o.switch_eps : p.vswitch == 1 ? 1.0e-4 : 1.0e-6;
   const bool dens = p.continuity;
@@ -552,17 +587,18 @@ void PairSPHSolid::select_passes()
 
 /* ---------------------------------------------------------------------- */
 
-void PairSPHSolid::grow_peratom()
+void PairSPHSolid::grow_peratom(int nrows)
 {
   AtomScratch &a = atoms_;
   // the pair sums of this run's passes: the widest row (density pass: 3 columns)
   const int cols = std::max(grad_width_, 3);
   const bool signal = plan_.correction || plan_.stress_diffusion;
-  if (atom->nmax <= a.nmax && (!plan_.correction || a.bmat) && (!signal || a.signal) &&
+  const int need = std::max(atom->nmax, nrows);
+  if (need <= a.nmax && (!plan_.correction || a.bmat) && (!signal || a.signal) &&
       cols <= a.sums_cols)
     return;
   a.sums_cols = std::max(a.sums_cols, cols);
-  a.nmax = std::max(a.nmax, atom->nmax);
+  a.nmax = std::max(a.nmax, need);
   const int n = a.nmax;
   memory->destroy(a.bmat);
   memory->destroy(a.signal);
@@ -635,6 +671,7 @@ void PairSPHSolid::compute(int eflag, int vflag)
   } else {
     if (solid_atoms_.size() < (size_t) nall) solid_atoms_.resize(nall);
     run_pass(&PairSPHSolid::pack_solid_atoms, nall);
+    if (plan_.rz) build_axis_images();
     clear_sums(grad_width_);
     run_pass(gradient_fn_, inum);
     reverse_sums(grad_width_);
@@ -649,6 +686,7 @@ void PairSPHSolid::compute(int eflag, int vflag)
       keep_volumes_ = false;
       if (plan_.yields) check_yield_surface();
       run_pass(&PairSPHSolid::repack_solid_atoms, nall);
+      if (plan_.rz) refresh_axis_records();
     }
     if (plan_.correction || plan_.ghost_velgrad || plan_.vswitch > 0) {
       // the neighbours' B for the corrected stress force, their L for the hourglass term
@@ -658,6 +696,7 @@ void PairSPHSolid::compute(int eflag, int vflag)
                                    (plan_.vswitch > 0 ? 1 : 0));
       forward_mode_ = 0;
     }
+    if (plan_.rz) refresh_axis_gradients();
     run_pass(momentum_fn_, inum);
   }
 

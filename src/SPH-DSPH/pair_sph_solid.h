@@ -12,6 +12,7 @@ PairStyle(sph/solid,PairSPHSolid);
 #define LMP_PAIR_SPH_SOLID_H
 
 #include "pair.h"
+#include "sph_axis.h"
 #include "sph_interface.h"
 #include "sph_kernel.h"
 #include "sph_material.h"
@@ -53,6 +54,7 @@ class PairSPHSolid : public Pair {
     int dim = 0;             // kernel dimension: 0 = the box dimension
     double rcond = 1.0e-3, amin = 0.0;
     bool density_trace = false;    // continuity: div v = D tr(G)/tr(A)
+    bool axisymmetric = false;     // 2D box as the meridional plane x = R >= 0, y = z
   };
 
   // what the passes do, resolved from the options and the materials before the loops
@@ -83,6 +85,7 @@ class PairSPHSolid : public Pair {
     bool failure = false;           // some material has a failure model (damage)
     bool fused_fluid = false;       // no velocity gradient needed: one fused pass
     bool need_cspm = false, need_dsph = false;
+    bool rz = false;                // axisymmetric (Options::axisymmetric)
   };
 
   PairSPHSolid(class LAMMPS *);
@@ -233,6 +236,26 @@ class PairSPHSolid : public Pair {
   bool zero_gradient_;    // the fused pass starts: set the state's L to 0 once
   bool keep_volumes_;     // the equation of state after the state update keeps V
 
+  // the axisymmetric mode (pair_sph_solid_axis.cpp, sph_axis.h)
+  SPHDSPH::AxisImages axis_;
+  void build_axis_images();
+  void refresh_axis_records();
+  void refresh_axis_gradients();
+  void check_axis_positions();
+  // the arrays the passes index: atom types and fix sph/solid's state rows, with the
+  // axis images' appended in the axisymmetric mode
+  const int *pass_types() const;
+  double *const *state_rows() const;
+  // the factor turning a record's t into sigma: 1 (volume form), rho^2 (standard form),
+  // 1/R (axisymmetric: t = R sigma)
+  double stress_scale(const SolidAtom &a) const
+  {
+    return plan_.rz ? 1.0 / a.x[0] : plan_.volume_form ? 1.0 : a.rho * a.rho;
+  }
+  // the mass of the viscosity's pair term m_i m_j Pi_ij: m, or m / sqrt(2 pi R) in the
+  // axisymmetric mode (the pair term m_i m_j Pi / (2 pi sqrt(R_i R_j)))
+  double pair_mass(int i) const;
+
   // the passes, chosen once per run (dimension and list kind are template
   // parameters; every other option is read from plan_)
   using Pass = void (PairSPHSolid::*)(int, int);
@@ -246,7 +269,7 @@ class PairSPHSolid : public Pair {
   void allocate();
   void make_plan();
   void update_kernels();
-  void grow_peratom();
+  void grow_peratom(int nrows = 0);    // rows for nmax atoms, or nrows if more
   void count_pairs();
   void run_pass(Pass fn, int n);
   double run_finish(Finish fn, int n);

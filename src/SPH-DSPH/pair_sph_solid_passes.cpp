@@ -40,7 +40,7 @@ void PairSPHSolid::equation_of_state(int from, int to)
   double **state = fix_->state();
   AtomScratch &a = atoms_;
   const bool volume_form = plan_.volume_form, strength = plan_.strength, astress = plan_.astress;
-  const bool failure = plan_.failure;
+  const bool failure = plan_.failure, rz = plan_.rz;
   for (int i = from; i < to; ++i) {
     const Material &mat = materials_[type[i]];
     const double r = rho[i];
@@ -56,13 +56,17 @@ void PairSPHSolid::equation_of_state(int from, int to)
     a.p[i] = p;
     a.c[i] = std::sqrt(c2);
     // after the state update of a step the volumes stay those of the gradient
-    // pass (predicted rho), so that B = A^-1 and the forces share them
-    if (!keep_volumes_) a.volume[i] = a.mass[i] / r;
+    // pass (predicted rho), so that B = A^-1 and the forces share them.
+    // Axisymmetric (x = radius R, m the mass of the whole ring): the volume of the
+    // passes is the meridional area A = m / (2 pi R rho), and the volume form's pair
+    // force 2 pi A_i A_j (R_i sigma_i + R_j sigma_j) . grad W, weight sqrt(2 pi) A, t = R sigma
+    const double radius = rz ? atom->x[i][0] : 1.0;
+    if (!keep_volumes_) a.volume[i] = a.mass[i] / (r * (rz ? TWO_PI * radius : 1.0));
     a.impedance[i] = r * a.c[i];
     // standard form: sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2)
     // volume form:   (1/rho_i) sum_j V_j (sigma_i + sigma_j)
-    const double ir2 = volume_form ? 1.0 : 1.0 / (r * r);
-    a.weight[i] = volume_form ? a.volume[i] : a.mass[i];
+    const double ir2 = rz ? radius : volume_form ? 1.0 : 1.0 / (r * r);
+    a.weight[i] = rz ? std::sqrt(TWO_PI) * a.volume[i] : volume_form ? a.volume[i] : a.mass[i];
     double *t = a.tensor[i];
     if (strength) {
       const double *S = state[i] + column(STRESS_DEV);
@@ -137,7 +141,7 @@ void PairSPHSolid::pack_solid_atoms(int from, int to)
       a.v[k] = vest[i][k];
     }
     a.V = s.volume[i];
-    a.m = s.mass[i];
+    a.m = pair_mass(i);
     a.Z = s.impedance[i];
     for (int k = 0; k < 6; ++k) a.t[k] = s.tensor[i][k];
     for (int k = 0; k < 3; ++k) a.vw[k] = a.v[k];
@@ -170,7 +174,7 @@ void PairSPHSolid::repack_solid_atoms(int from, int to)
       for (int k = 0; k < 3; ++k) a.vw[k] = vp[k];
     }
     a.V = s.volume[i];
-    a.m = s.mass[i];
+    a.m = pair_mass(i);
     a.Z = s.impedance[i];
     a.w = s.weight[i];
     a.c = s.c[i];
@@ -309,9 +313,7 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
 {
   using S = Slots<D>;
   constexpr int NA = S::NA;
-  double **x = atom->x;
-  double **vest = atom->vest;
-  const int *type = atom->type;
+  const int *type = pass_types();
   const int nlocal = atom->nlocal;
   const bool newton = force->newton_pair;
   const int ntp1 = atom->ntypes + 1;
@@ -325,24 +327,103 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
   char *pair_contact = pair_contact_.data();
   const SolidAtom *rec = solid_atoms_.data();
   const bool sph_rho = plan_.sph_rho, contact = plan_.contact, riemann = plan_.riemann;
-  const bool volume_form = plan_.volume_form, failure = plan_.failure;
+  const bool failure = plan_.failure;
   const bool diffusion = plan_.stress_diffusion;
   // the last step's L of each atom (owned and ghosts) for the riemann reconstruction
-  double **lastl = plan_.reconstruct ? fix_->state() : nullptr;
+  double *const *lastl = plan_.reconstruct ? state_rows() : nullptr;
+
+  // the terms of one pair (i, j): i's same-side sums into gs, as and rhodot, its other
+  // sums into the row si; j's into its row when jsum.  Returns 1 for a contact pair
+  // in the estimates (and the forces).  The axis images of the axisymmetric mode call it
+  // with an image in the role of i and jsum only.
+  auto pair_terms = [&](int i, int itype, const SolidAtom &ai, double *si, double *gs, double *as,
+                        double &rhodot, int j, int jtype, const SolidAtom &aj, const double *dx,
+                        double r, double dwr, bool jsum) -> char {
+    const double *vi = ai.v;
+    char in_contact = 0;
+    double dv[D];    // v_j - v_i
+    for (int k = 0; k < D; ++k) dv[k] = aj.v[k] - vi[k];
+    const double wi = aj.V * dwr, wj = ai.V * dwr;
+    double *sj = sums + (size_t) j * stride;
+    if (failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : rule_.row(itype)[jtype]) {
+      terms::add_gradient<D>(gs, as, wi, dv, dx);
+      if (jsum) terms::add_gradient<D>(sj + S::G, sj + S::A, wj, dv, dx);
+      if (diffusion) {
+        // sigma_j - sigma_i (stress_scale: t is sigma / rho^2 in the standard form)
+        const double sci = stress_scale(ai), scj = stress_scale(aj);
+        double dsig[S::NA], mdx[D];
+        for (int c = 0; c < S::NA; ++c) {
+          const int v = terms::plane_component<D>(c);
+          dsig[c] = aj.t[v] * scj - ai.t[v] * sci;
+        }
+        terms::add_stress_diffusion<D>(si + S::SLAP, si + S::SXR, si + S::SF, si + S::SGRAD,
+                                       aj.V, dwr, dsig, dx);
+        if (jsum) {
+          for (int c = 0; c < S::NA; ++c) dsig[c] = -dsig[c];
+          for (int k = 0; k < D; ++k) mdx[k] = -dx[k];
+          terms::add_stress_diffusion<D>(sj + S::SLAP, sj + S::SXR, sj + S::SF, sj + S::SGRAD,
+                                         ai.V, dwr, dsig, mdx);
+        }
+      }
+    } else {
+      terms::add_gradient<D>(si + S::GFAR, si + S::AFAR, wi, dv, dx);
+      si[S::NFAR] += 1.0;
+      if (jsum) {
+        terms::add_gradient<D>(sj + S::GFAR, sj + S::AFAR, wj, dv, dx);
+        sj[S::NFAR] += 1.0;
+      }
+      if (contact) {
+        // the acoustic Riemann problem along e = (x_j - x_i)/r = -dx/r decides the
+        // contact pairs of both interface models (riemann implies contact): t* < 0
+        double e[D], ui = 0.0, uj = 0.0;
+        for (int k = 0; k < D; ++k) {
+          e[k] = -dx[k] / r;
+          ui += vi[k] * e[k];
+          uj += aj.v[k] * e[k];
+        }
+        if (lastl) {
+          // (riemann) each side's normal velocity extrapolated to the pair midpoint with
+          // its own velocity gradient of the last step, limited to the jump
+          terms::limited_midpoint_states(
+              ui, uj, terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5),
+              terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5));
+        }
+        const terms::InterfaceState star = terms::riemann_interface(
+            ai.Z, ui, terms::normal_component<D>(ai.t, e) * stress_scale(ai), aj.Z, uj,
+            terms::normal_component<D>(aj.t, e) * stress_scale(aj));
+        if (star.t < 0.0) {
+          // in contact: v_j -> 2 v* - v_i for i (and v_i -> 2 v* - v_j for j), with v*
+          // the Riemann velocity (normal part u*, tangential slip) or, for the contact
+          // model, the impedance-weighted v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j)
+          in_contact = 1;
+          double dvi[D], dvj[D];
+          if (riemann) {
+            for (int k = 0; k < D; ++k) {
+              dvi[k] = 2.0 * (star.u - ui) * e[k];
+              dvj[k] = -2.0 * (star.u - uj) * e[k];
+            }
+          } else {
+            terms::contact_mirror_increments<D>(ai.Z, aj.Z, dv, dvi, dvj);
+          }
+          terms::add_gradient<D>(si + S::GCON, si + S::ACON, wi, dvi, dx);
+          if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
+        }
+      }
+    }
+    if (sph_rho) {
+      // drho_i/dt = sum_j m_j v_ij . grad_i W (symmetric in i, j)
+      rhodot += terms::continuity_term<D>(aj.m, dv, dx, dwr);
+      if (jsum) sj[S::RHODOT] += terms::continuity_term<D>(ai.m, dv, dx, dwr);
+    }
+    return in_contact;
+  };
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const char *same = rule_.row(itype);
     const CubicSpline *kern = &kernels_[(size_t) itype * ntp1];
     const double *cutsqi = cutsq[itype];
     const SolidAtom &ai = rec[i];
-    double xi[D], vi[D];
-    for (int k = 0; k < D; ++k) {
-      xi[k] = x[i][k];
-      vi[k] = vest[i][k];
-    }
-    const double voli = ai.V, mi = ai.m, zi = ai.Z;
     double *si = sums + (size_t) i * stride;
     double gs[D * D] = {}, as[NA] = {};
     double rhodot = 0.0;
@@ -356,7 +437,7 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       const SolidAtom &aj = rec[j];
       double dx[D], rsq = 0.0;
       for (int k = 0; k < D; ++k) {
-        dx[k] = xi[k] - aj.x[k];
+        dx[k] = ai.x[k] - aj.x[k];
         rsq += dx[k] * dx[k];
       }
       if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
@@ -364,91 +445,36 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       const double dwr = kern[jtype].derivative(r) / r;    // grad_i W = dx * dwr
       pair_dwr[pairs] = dwr;
       pair_j[pairs] = j;
-      pair_contact[pairs] = 0;
-      double dv[D];    // v_j - v_i
-      for (int k = 0; k < D; ++k) dv[k] = aj.v[k] - vi[k];
-      const double wi = aj.V * dwr, wj = voli * dwr;
-      const bool jsum = HALF && (newton || j < nlocal);
-      double *sj = sums + (size_t) j * stride;
-      if (failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : same[jtype]) {
-        terms::add_gradient<D>(gs, as, wi, dv, dx);
-        if (jsum) terms::add_gradient<D>(sj + S::G, sj + S::A, wj, dv, dx);
-        if (diffusion) {
-          // sigma_j - sigma_i (t is sigma / rho^2 in the standard form)
-          const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
-          const double scj = volume_form ? 1.0 : aj.rho * aj.rho;
-          double dsig[S::NA], mdx[D];
-          for (int c = 0; c < S::NA; ++c) {
-            const int v = terms::plane_component<D>(c);
-            dsig[c] = aj.t[v] * scj - ai.t[v] * sci;
-          }
-          terms::add_stress_diffusion<D>(si + S::SLAP, si + S::SXR, si + S::SF, si + S::SGRAD,
-                                         aj.V, dwr, dsig, dx);
-          if (jsum) {
-            for (int c = 0; c < S::NA; ++c) dsig[c] = -dsig[c];
-            for (int k = 0; k < D; ++k) mdx[k] = -dx[k];
-            terms::add_stress_diffusion<D>(sj + S::SLAP, sj + S::SXR, sj + S::SF, sj + S::SGRAD,
-                                           voli, dwr, dsig, mdx);
-          }
-        }
-      } else {
-        terms::add_gradient<D>(si + S::GFAR, si + S::AFAR, wi, dv, dx);
-        si[S::NFAR] += 1.0;
-        if (jsum) {
-          terms::add_gradient<D>(sj + S::GFAR, sj + S::AFAR, wj, dv, dx);
-          sj[S::NFAR] += 1.0;
-        }
-        if (contact) {
-          // the acoustic Riemann problem along e = (x_j - x_i)/r = -dx/r decides the
-          // contact pairs of both interface models (riemann implies contact): t* < 0
-          double e[D], ui = 0.0, uj = 0.0;
-          for (int k = 0; k < D; ++k) {
-            e[k] = -dx[k] / r;
-            ui += vi[k] * e[k];
-            uj += aj.v[k] * e[k];
-          }
-          if (lastl) {
-            // (riemann) each side's normal velocity extrapolated to the pair midpoint with
-            // its own velocity gradient of the last step, limited to the jump
-            terms::limited_midpoint_states(
-                ui, uj, terms::midpoint_increment<D>(lastl[i] + column(LAST_VELGRAD), e, dx, -0.5),
-                terms::midpoint_increment<D>(lastl[j] + column(LAST_VELGRAD), e, dx, 0.5));
-          }
-          const double sci = volume_form ? 1.0 : ai.rho * ai.rho;
-          const double scj = volume_form ? 1.0 : aj.rho * aj.rho;
-          const terms::InterfaceState star =
-              terms::riemann_interface(zi, ui, terms::normal_component<D>(ai.t, e) * sci, aj.Z,
-                                       uj, terms::normal_component<D>(aj.t, e) * scj);
-          if (star.t < 0.0) {
-            // in contact: v_j -> 2 v* - v_i for i (and v_i -> 2 v* - v_j for j), with v*
-            // the Riemann velocity (normal part u*, tangential slip) or, for the contact
-            // model, the impedance-weighted v* = (Z_i v_i + Z_j v_j)/(Z_i + Z_j)
-            pair_contact[pairs] = 1;
-            double dvi[D], dvj[D];
-            if (riemann) {
-              for (int k = 0; k < D; ++k) {
-                dvi[k] = 2.0 * (star.u - ui) * e[k];
-                dvj[k] = -2.0 * (star.u - uj) * e[k];
-              }
-            } else {
-              terms::contact_mirror_increments<D>(zi, aj.Z, dv, dvi, dvj);
-            }
-            terms::add_gradient<D>(si + S::GCON, si + S::ACON, wi, dvi, dx);
-            if (jsum) terms::add_gradient<D>(sj + S::GCON, sj + S::ACON, wj, dvj, dx);
-          }
-        }
-      }
+      pair_contact[pairs] = pair_terms(i, itype, ai, si, gs, as, rhodot, j, jtype, aj, dx, r, dwr,
+                                       HALF && (newton || j < nlocal));
       ++pairs;
-      if (sph_rho) {
-        // drho_i/dt = sum_j m_j v_ij . grad_i W (symmetric in i, j)
-        rhodot += terms::continuity_term<D>(aj.m, dv, dx, dwr);
-        if (jsum) sj[S::RHODOT] += terms::continuity_term<D>(mi, dv, dx, dwr);
-      }
     }
     for (int k = 0; k < D * D; ++k) si[S::G + k] += gs[k];
     for (int k = 0; k < NA; ++k) si[S::A + k] += as[k];
     si[S::RHODOT] += rhodot;
     pair_count_[ii] = (int) (pairs - pair_offset_[ii]);
+  }
+
+  // the axis images (axisymmetric mode, sph_axis.h): the image b' of atom b acts on its
+  // target a as a neighbour; its own sums are dropped
+  if (iifrom == 0 && !axis_.pairs.empty()) {
+    std::vector<double> scratch((size_t) stride, 0.0);
+    for (size_t e = 0; e < axis_.pairs.size(); ++e) {
+      const int a = axis_.pairs[e].target, m = axis_.pairs[e].image;
+      const int atype = type[a], mtype = type[m];
+      const SolidAtom &am = rec[m], &aa = rec[a];
+      double dx[D], rsq = 0.0;
+      for (int k = 0; k < D; ++k) {
+        dx[k] = am.x[k] - aa.x[k];
+        rsq += dx[k] * dx[k];
+      }
+      const double r = std::sqrt(rsq);
+      const double dwr = kernels_[(size_t) mtype * ntp1 + atype].derivative(r) / r;
+      double gs[D * D], as[NA], rhodot = 0.0;
+      axis_.contact[e] = pair_terms(m, mtype, am, scratch.data(), gs, as, rhodot, a, atype, aa, dx,
+                                    r, dwr, true);
+      axis_.dwr[e] = dwr;
+    }
   }
 }
 
@@ -655,6 +681,11 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
       if (need_same && (!far || failed)) std::memcpy(L[L_DSPH_SAME], L[L_DSPH], sizeof(L[L_DSPH]));
     }
     if (flag) fallbacks += 1.0;
+    // axisymmetric: the hoop rate L_thetatheta = v_r / r of every estimate
+    if (pl.rz) {
+      const double hoop = atom->vest[i][0] / atom->x[i][0];
+      for (int k = 0; k < L_COUNT; ++k) L[k][2][2] = hoop;
+    }
     double signal = 1.0;    // the factor of c in the time-step criterion
     if (bmat) {
       const int bc = pl.correction_of;
@@ -682,8 +713,12 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
     state[i][column(FLAG)] = flag;
     if (pl.vswitch) {
       const double *lv = &L[strain_l][0][0], ci = atoms_.c[i], hi = materials_[atom->type[i]].h;
-      atoms_.vswitch[i] = pl.vswitch == 1 ? terms::balsara_factor<D>(lv, ci, hi, pl.switch_eps)
-                                          : terms::compression_factor<D>(lv, ci, hi, pl.switch_eps);
+      // axisymmetric: the 3D gradient (the r-z block and the hoop rate)
+      atoms_.vswitch[i] = pl.rz
+          ? (pl.vswitch == 1 ? terms::balsara_factor<3>(lv, ci, hi, pl.switch_eps)
+                             : terms::compression_factor<3>(lv, ci, hi, pl.switch_eps))
+          : (pl.vswitch == 1 ? terms::balsara_factor<D>(lv, ci, hi, pl.switch_eps)
+                             : terms::compression_factor<D>(lv, ci, hi, pl.switch_eps));
     }
 
     // continuity: drho/dt = -rho tr(L) (CSPM/DSPH) or the SPH sum
@@ -692,10 +727,10 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
       if (pl.sph_rho)
         drho[i] += s[S::RHODOT];
       else if (opt_.density_trace)
-        drho[i] -= rho[i] * trace_divergence<D>(s, failed ? EST_CSPM : sd, far);
+        drho[i] -= rho[i] * (trace_divergence<D>(s, failed ? EST_CSPM : sd, far) + (pl.rz ? L[sd][2][2] : 0.0));
       else {
-        double tr = 0.0;
-        for (int k = 0; k < D; ++k) tr += L[sd][k][k];
+        double tr = 0.0;    // (L_zz: the hoop rate of the axisymmetric mode, else 0)
+        for (int k = 0; k < 3; ++k) tr += L[sd][k][k];
         drho[i] -= rho[i] * tr;
       }
       // a failed atom does not expand below rho0: the opening of a crack is not a
@@ -740,7 +775,7 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
 {
   double **f = atom->f;
   double *desph = atom->desph;
-  const int *type = atom->type;
+  const int *type = pass_types();
   const int nlocal = atom->nlocal;
   const bool newton = force->newton_pair;
   const int ntp1 = atom->ntypes + 1;
@@ -762,107 +797,124 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
   double **bmat = atoms_.bmat, **rstress = atoms_.rstress;
   const bool hg = pl.hourglass, limited = pl.limited_viscosity;
   const double alpha_hg = opt_.hourglass;
-  double **state = pl.ghost_velgrad ? fix_->state() : nullptr;
+  double *const *state = pl.ghost_velgrad ? state_rows() : nullptr;
   const bool vsw = pl.vswitch > 0;
   const double *vswitch = atoms_.vswitch;
+
+  // the force of one pair (i, j) onto fi and i's energy rate ei, and with jsum onto j;
+  // tally: the pair's virial (not for the axis images)
+  auto pair_force = [&](int i, int itype, const SolidAtom &ai, double *fi, double &ei, int j,
+                        int jtype, const SolidAtom &aj, double dwr, bool in_contact, bool jsum,
+                        bool tally) {
+    const bool same_side = failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : rule_.row(itype)[jtype];
+    const size_t ij = (size_t) itype * ntp1 + jtype;
+    // v_ij of the viscosity (this step's velocity) and of the pair work (vw: see
+    // repack_solid_atoms)
+    double dx[D], vij[D], rsq = 0.0, vr = 0.0, vrw = 0.0;
+    for (int k = 0; k < D; ++k) {
+      dx[k] = ai.x[k] - aj.x[k];
+      rsq += dx[k] * dx[k];
+      vr += (ai.v[k] - aj.v[k]) * dx[k];
+      vij[k] = ai.vw[k] - aj.vw[k];
+      vrw += vij[k] * dx[k];
+    }
+
+    // the stress force, and the parts of it whose work goes to i and to j
+    double fs[D] = {}, part_i[D], part_j[D];
+    const bool admitted = same_side || !riemann || in_contact;
+    const bool corr_pair = corr && admitted && (same_side || corr_all || riemann);
+    if (corr_pair) {
+      terms::corrected_stress_force<D>(ai.t, bmat[i], aj.t, bmat[j], dx, dwr, part_i, part_j);
+      for (int k = 0; k < D; ++k) fs[k] = part_i[k] + part_j[k];
+    } else if (admitted) {
+      if (full_tensor)
+        terms::stress_force<D>(ai.t, aj.t, dx, dwr, fs);
+      else
+        terms::pressure_force<D>(ai.t[0], aj.t[0], dx, dwr, fs);
+      for (int k = 0; k < D; ++k) part_i[k] = part_j[k] = 0.5 * fs[k];
+    } else {
+      for (int k = 0; k < D; ++k) part_i[k] = part_j[k] = 0.0;
+    }
+    if (as && admitted) {
+      // with the corrected force the artificial stress's work is shared half and half
+      const double fr = kernels_[ij].value(std::sqrt(rsq)) * inv_wdp_[ij];
+      double fn = fr;
+      for (int k = 1; k < astress_n; ++k) fn *= fr;
+      double fa[D];
+      terms::artificial_stress_force<D>(rstress[i], rstress[j], fn, dx, dwr, fa);
+      for (int k = 0; k < D; ++k) {
+        fs[k] += fa[k];
+        part_i[k] += 0.5 * fa[k];
+        part_j[k] += 0.5 * fa[k];
+      }
+    }
+    if (clamp && !same_side && terms::pulls_together<D>(fs, dx))
+      for (int k = 0; k < D; ++k) fs[k] = part_i[k] = part_j[k] = 0.0;
+
+    const double ww = ai.w * aj.w, mm = ai.m * aj.m, hij = hpair_[ij];
+    // the viscosity's approach velocity: the limited reconstructed jump between same-side
+    // atoms (limited), the whole jump otherwise
+    const double vr_av = (limited && same_side)
+        ? terms::limited_approach_velocity<D>(vr, state[i] + column(VELGRAD),
+                                              state[j] + column(VELGRAD), dx)
+        : vr;
+    const double fsw = vsw ? 0.5 * (vswitch[i] + vswitch[j]) : 1.0;
+    const double visc = av ? fsw * terms::monaghan_pi(vr_av, rsq, hij, eta2, alpha, beta,
+                                                      0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
+                           : 0.0;
+    // the hourglass viscosity: same-side pairs, on what a linear field does not explain
+    const double vhg = (hg && same_side)
+        ? terms::hourglass_pi(terms::reconstruction_residual<D>(vr, state[i] + column(VELGRAD),
+                                                                state[j] + column(VELGRAD), dx),
+                              rsq, hij, eta2, alpha_hg, 0.5 * (ai.c + aj.c),
+                              0.5 * (ai.rho + aj.rho))
+        : 0.0;
+    const double fv = mm * (visc + vhg) * dwr;
+    double fij[D];
+    for (int k = 0; k < D; ++k) fij[k] = ww * fs[k] - fv * dx[k];
+    if (tally && vflag_either) tally_virial(i, j, fij, dx, D);
+    const double ev = e_on * fv * vrw;
+    for (int k = 0; k < D; ++k) fi[k] += fij[k];
+    ei += -pe_form * ww * 2.0 * terms::work<D>(part_i, vij) + ev;
+    if (jsum) {
+      for (int k = 0; k < D; ++k) f[j][k] -= fij[k];
+      desph[j] += (-pe_form * ww * 2.0 * terms::work<D>(part_j, vij) + ev) * aj.im;
+    }
+  };
 
   for (int ii = iifrom; ii < iito; ++ii) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const char *same = rule_.row(itype);
-    const CubicSpline *kern = &kernels_[(size_t) itype * ntp1];
-    const double *hrow = &hpair_[(size_t) itype * ntp1];
-    const double *inv_wdp = &inv_wdp_[(size_t) itype * ntp1];
     const SolidAtom &ai = rec[i];
-    const double *ti = ai.t;
-    const double *bi = corr ? bmat[i] : nullptr;
     double fi[D] = {};
     double ei = 0.0;
     // the pairs within the cutoff, from the gradient pass
     const size_t pfirst = pair_offset_[ii], plast = pfirst + pair_count_[ii];
     for (size_t pp = pfirst; pp < plast; ++pp) {
-      const double dwr = pair_dwr[pp];
       const int j = pair_j[pp];
-      const int jtype = type[j];
-      const SolidAtom &aj = rec[j];
-      const bool same_side = failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : same[jtype];
-      // v_ij of the viscosity (this step's velocity) and of the pair work (vw: see
-      // repack_solid_atoms)
-      double dx[D], vij[D], rsq = 0.0, vr = 0.0, vrw = 0.0;
-      for (int k = 0; k < D; ++k) {
-        dx[k] = ai.x[k] - aj.x[k];
-        rsq += dx[k] * dx[k];
-        vr += (ai.v[k] - aj.v[k]) * dx[k];
-        vij[k] = ai.vw[k] - aj.vw[k];
-        vrw += vij[k] * dx[k];
-      }
-
-      // the stress force, and the parts of it whose work goes to i and to j
-      double fs[D] = {}, part_i[D], part_j[D];
-      const bool admitted = same_side || !riemann || pair_contact[pp];
-      const bool corr_pair = corr && admitted && (same_side || corr_all || riemann);
-      if (corr_pair) {
-        terms::corrected_stress_force<D>(ti, bi, aj.t, bmat[j], dx, dwr, part_i, part_j);
-        for (int k = 0; k < D; ++k) fs[k] = part_i[k] + part_j[k];
-      } else if (admitted) {
-        if (full_tensor)
-          terms::stress_force<D>(ti, aj.t, dx, dwr, fs);
-        else
-          terms::pressure_force<D>(ti[0], aj.t[0], dx, dwr, fs);
-        for (int k = 0; k < D; ++k) part_i[k] = part_j[k] = 0.5 * fs[k];
-      } else {
-        for (int k = 0; k < D; ++k) part_i[k] = part_j[k] = 0.0;
-      }
-      if (as && admitted) {
-        // with the corrected force the artificial stress's work is shared half and half
-        const double fr = kern[jtype].value(std::sqrt(rsq)) * inv_wdp[jtype];
-        double fn = fr;
-        for (int k = 1; k < astress_n; ++k) fn *= fr;
-        double fa[D];
-        terms::artificial_stress_force<D>(rstress[i], rstress[j], fn, dx, dwr, fa);
-        for (int k = 0; k < D; ++k) {
-          fs[k] += fa[k];
-          part_i[k] += 0.5 * fa[k];
-          part_j[k] += 0.5 * fa[k];
-        }
-      }
-      if (clamp && !same_side && terms::pulls_together<D>(fs, dx))
-        for (int k = 0; k < D; ++k) fs[k] = part_i[k] = part_j[k] = 0.0;
-
-      const double ww = ai.w * aj.w, mm = ai.m * aj.m;
-      // the viscosity's approach velocity: the limited reconstructed jump between same-side
-      // atoms (limited), the whole jump otherwise
-      const double vr_av = (limited && same_side)
-          ? terms::limited_approach_velocity<D>(vr, state[i] + column(VELGRAD),
-                                                state[j] + column(VELGRAD), dx)
-          : vr;
-      const double fsw = vsw ? 0.5 * (vswitch[i] + vswitch[j]) : 1.0;
-      const double visc = av ? fsw * terms::monaghan_pi(vr_av, rsq, hrow[jtype], eta2, alpha, beta,
-                                                        0.5 * (ai.c + aj.c), 0.5 * (ai.rho + aj.rho))
-                             : 0.0;
-      // the hourglass viscosity: same-side pairs, on what a linear field does not explain
-      const double vhg = (hg && same_side)
-          ? terms::hourglass_pi(terms::reconstruction_residual<D>(vr, state[i] + column(VELGRAD),
-                                                                  state[j] + column(VELGRAD), dx),
-                                rsq, hrow[jtype], eta2, alpha_hg, 0.5 * (ai.c + aj.c),
-                                0.5 * (ai.rho + aj.rho))
-          : 0.0;
-      const double fv = mm * (visc + vhg) * dwr;
-      double fij[D];
-      for (int k = 0; k < D; ++k) fij[k] = ww * fs[k] - fv * dx[k];
-      if (vflag_either) tally_virial(i, j, fij, dx, D);
-      const double ev = e_on * fv * vrw;
-      const double eij_i = -pe_form * ww * 2.0 * terms::work<D>(part_i, vij) + ev;
-      for (int k = 0; k < D; ++k) fi[k] += fij[k];
-      ei += eij_i;
-      if (HALF && (newton || j < nlocal)) {
-        for (int k = 0; k < D; ++k) f[j][k] -= fij[k];
-        desph[j] += (-pe_form * ww * 2.0 * terms::work<D>(part_j, vij) + ev) * aj.im;
-      }
+      pair_force(i, itype, ai, fi, ei, j, type[j], rec[j], pair_dwr[pp], pair_contact[pp] != 0,
+                 HALF && (newton || j < nlocal), true);
     }
-
+    if (pl.rz) {
+      // the hoop stress: f_r = -V sigma_thetatheta / r, V = m/rho, t_zz = r sigma_thetatheta;
+      // its work goes to i (the SPH energy form)
+      const double r = ai.x[0];
+      const double fh = -atoms_.mass[i] / ai.rho * ai.t[2] / (r * r);
+      fi[0] += fh;
+      ei += -2.0 * pe_form * fh * ai.vw[0];
+    }
     for (int k = 0; k < D; ++k) f[i][k] += fi[k];
     desph[i] += ei * ai.im;
+  }
+
+  // the axis images (axisymmetric mode): image m acts on its target a, as the j of the pair
+  if (iifrom == 0) {
+    for (size_t e = 0; e < axis_.pairs.size(); ++e) {
+      const int a = axis_.pairs[e].target, m = axis_.pairs[e].image;
+      double fm[D] = {}, em = 0.0;
+      pair_force(m, type[m], rec[m], fm, em, a, type[a], rec[a], axis_.dwr[e], axis_.contact[e] != 0,
+                 true, false);
+    }
   }
 }
 
