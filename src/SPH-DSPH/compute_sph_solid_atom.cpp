@@ -56,9 +56,23 @@ const char *const DEFAULT_COLUMNS[] = {
     "von_mises", "epsp",      "temperature", "strain/xx", "strain/yy", "strain/zz", "strain/xy",
     "strain/xz", "strain/yz", "fallback",  "yield",     "rate",      "rho_rel",   "energy"};
 
+// the hoop components of the axisymmetric mode (pair_style sph/solid axisymmetric yes:
+// x = R, y = z, the third axis theta)
+struct Alias {
+  const char *name;
+  ComputeSPHSolidAtom::Column col;
+};
+const Alias ALIASES[] = {{"hoop_stress", {ComputeSPHSolidAtom::Q_STRESS, 2}},
+                         {"hoop_strain", {ComputeSPHSolidAtom::Q_STRAIN, 2}}};
+
 // "name" or "name/component" -> column; false if unknown
 bool lookup(const std::string &word, ComputeSPHSolidAtom::Column &col)
 {
+  for (const auto &a : ALIASES)
+    if (word == a.name) {
+      col = a.col;
+      return true;
+    }
   const size_t slash = word.find('/');
   const std::string base = word.substr(0, slash);
   for (const auto &n : NAMES) {
@@ -97,7 +111,8 @@ ComputeSPHSolidAtom::ComputeSPHSolidAtom(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR,
                  "{}: unknown output '{}'; expected pressure, stress/C, stress_dev/C, von_mises, "
                  "epsp, temperature, strain/C, fallback, yield, rate, rho_rel, energy, "
-                 "yield_ratio, plastic_work or damage (C = xx, yy, zz, xy, xz or yz)",
+                 "yield_ratio, plastic_work, damage, hoop_stress or hoop_strain (C = xx, yy, zz, "
+                 "xy, xz or yz)",
                  STYLE, w);
     columns_.push_back(col);
   }

@@ -35,6 +35,7 @@ static constexpr const char *STYLE = "Fix sph/solid/wall";
 
 FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis_(2), side_(1), coord_(0.0), stiffness_(0.0), delta_(0.0), mu_(0.0),
+    per_mass_(false),
     energy_local_(0.0), normal_local_(0.0), friction_work_(0.0),
     last_step_(-1)
 {
@@ -42,7 +43,7 @@ FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
   if (narg < 7)
     error->all(FLERR,
                "{}: expected fix ID group sph/solid/wall xlo|xhi|ylo|yhi|zlo|zhi position "
-               "stiffness K cutoff delta [friction mu]",
+               "stiffness K (or stiffness/mass k) cutoff delta [friction mu]",
                STYLE);
   const std::string face = arg[3];
   static const char *faces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
@@ -64,9 +65,11 @@ FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
     const std::string key = arg[iarg];
     if (iarg + 2 > narg) error->all(FLERR, "{}: keyword {} needs a value", STYLE, key);
     const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (key == "stiffness") {
-      if (!(v > 0.0)) error->all(FLERR, "{}: stiffness must be > 0, got {}", STYLE, arg[iarg + 1]);
+    if (key == "stiffness" || key == "stiffness/mass") {
+      if (!(v > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", STYLE, key, arg[iarg + 1]);
+      if (have_k) error->all(FLERR, "{}: give one of stiffness and stiffness/mass", STYLE);
       stiffness_ = v;
+      per_mass_ = key == "stiffness/mass";
       have_k = true;
     } else if (key == "cutoff") {
       if (!(v > 0.0)) error->all(FLERR, "{}: cutoff must be > 0, got {}", STYLE, arg[iarg + 1]);
@@ -77,13 +80,14 @@ FixSPHSolidWall::FixSPHSolidWall(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "{}: friction coefficient must be >= 0, got {}", STYLE, arg[iarg + 1]);
       mu_ = v;
     } else {
-      error->all(FLERR, "{}: unknown keyword '{}'; expected stiffness, cutoff or friction", STYLE,
+      error->all(FLERR, "{}: unknown keyword '{}'; expected stiffness, stiffness/mass, cutoff or friction", STYLE,
                  key);
     }
     iarg += 2;
   }
   if (!have_k || !have_delta)
-    error->all(FLERR, "{}: both stiffness K and cutoff delta must be given", STYLE);
+    error->all(FLERR, "{}: both stiffness K (or stiffness/mass k) and cutoff delta must be given",
+               STYLE);
 
   scalar_flag = 1;
   vector_flag = 1;
@@ -135,16 +139,19 @@ void FixSPHSolidWall::post_force(int)
     if (d <= 0.0)
       error->one(FLERR, "{}: step {}: atom {} is behind the wall (distance {}); raise the stiffness",
                  STYLE, update->ntimestep, atom->tag[i], d);
-    const double fn = normal_force(stiffness_, delta_, d);
+    const double m = rmass ? rmass[i] : mass[type[i]];
+    // stiffness/mass: the same spring per unit mass for every atom (the rings of the
+    // axisymmetric mode, whose masses grow with R)
+    const double K = per_mass_ ? stiffness_ * m : stiffness_;
+    const double fn = normal_force(K, delta_, d);
     f[i][a] += side_ * fn;
-    energy_local_ += 0.5 * stiffness_ * (delta_ - d) * (delta_ - d);
+    energy_local_ += 0.5 * K * (delta_ - d) * (delta_ - d);
     normal_local_ += fn;
     if (!(mu_ > 0.0)) continue;
     double vt[3] = {vest[i][0], vest[i][1], vest[i][2]};
     vt[a] = 0.0;
     const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
     if (!(speed > 0.0)) continue;
-    const double m = rmass ? rmass[i] : mass[type[i]];
     const double ft = friction_force(mu_, fn, m, speed, dt);
     for (int k = 0; k < 3; ++k) {
       f[i][k] -= ft * vt[k] / speed;

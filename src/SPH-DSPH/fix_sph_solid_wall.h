@@ -47,6 +47,7 @@ class FixSPHSolidWall : public Fix {
   int axis_, side_;         // wall normal: axis 0/1/2, side +1 (lo wall) or -1 (hi wall)
   double coord_;            // wall position
   double stiffness_, delta_, mu_;
+  bool per_mass_;           // stiffness/mass: the spring is stiffness_ times the atom's mass
   double energy_local_, normal_local_;
   double friction_work_;    // energy dissipated by friction since the wall was defined
   bigint last_step_;

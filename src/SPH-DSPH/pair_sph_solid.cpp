@@ -264,6 +264,9 @@ void PairSPHSolid::settings(int narg, char **arg)
     } else if (key == "axisymmetric") {
       o.axisymmetric = yesno() == 1;
       iarg += 2;
+    } else if (key == "axis") {
+      o.axis_conservative = pick({"consistent", "conservative"}) == 1;
+      iarg += 2;
     } else if (key == "amin") {
       need(2, "a value in [0,1)");
       o.amin = number(1);
@@ -275,8 +278,8 @@ void PairSPHSolid::settings(int narg, char **arg)
                  "{}: unknown keyword '{}'; expected density, scheme, viscosity, viscosity_reconstruction, "
                  "viscosity_switch, hourglass, stress_diffusion, interface, "
                  "contact_velocity, interface_tension, interface_strain, artificial_stress, momentum, "
-                 "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin, density_correction or "
-                 "axisymmetric",
+                 "momentum_correction, reconstruction, bmax, energy, dim, rcond, amin, density_correction, "
+                 "axisymmetric or axis",
                  STYLE, key);
     }
   }
@@ -404,6 +407,10 @@ void PairSPHSolid::init_style()
     if (domain->xperiodic)
       error->all(FLERR, "{}: axisymmetric yes needs a non-periodic x boundary (x = R is the distance "
                  "from the axis at x = 0); use boundary f or s in x", STYLE);
+    if (!atom->rmass_flag)
+      error->all(FLERR, "{}: axisymmetric yes needs per-atom masses, each the mass of its whole ring "
+                 "(2 pi R rho dx dz): add 'fix ID all property/atom rmass ghost yes' and set them "
+                 "with 'set ... mass'", STYLE);
     if (!half_)
       error->all(FLERR, "{}: axisymmetric yes needs pair_style sph/solid (a half neighbour list); "
                  "sph/solid/omp does not support it", STYLE);
@@ -504,6 +511,9 @@ void PairSPHSolid::make_plan()
   // the viscosity switch reads the velocity gradient (a fluid asking for one leaves the
   // fused pass above)
   p.rz = o.axisymmetric;
+  p.axis_conservative = o.axis_conservative;
+  if (o.axis_conservative && !p.rz)
+    error->all(FLERR, "{}: axis conservative needs axisymmetric yes", STYLE);
   if (p.rz) {
     // the hoop terms: the velocity gradient on every path, continuity in the form
     // -rho div v (div v with v_r / R), the volume form of the stress force

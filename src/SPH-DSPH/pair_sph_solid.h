@@ -17,6 +17,7 @@ PairStyle(sph/solid,PairSPHSolid);
 #include "sph_kernel.h"
 #include "sph_material.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,7 @@ class PairSPHSolid : public Pair {
     double rcond = 1.0e-3, amin = 0.0;
     bool density_trace = false;    // continuity: div v = D tr(G)/tr(A)
     bool axisymmetric = false;     // 2D box as the meridional plane x = R >= 0, y = z
+    bool axis_conservative = false;    // axis images: even continuation of R sigma (else odd)
   };
 
   // what the passes do, resolved from the options and the materials before the loops
@@ -86,6 +88,7 @@ class PairSPHSolid : public Pair {
     bool fused_fluid = false;       // no velocity gradient needed: one fused pass
     bool need_cspm = false, need_dsph = false;
     bool rz = false;                // axisymmetric (Options::axisymmetric)
+    bool axis_conservative = false;    // Options::axis_conservative
   };
 
   PairSPHSolid(class LAMMPS *);
@@ -250,7 +253,7 @@ class PairSPHSolid : public Pair {
   // 1/R (axisymmetric: t = R sigma)
   double stress_scale(const SolidAtom &a) const
   {
-    return plan_.rz ? 1.0 / a.x[0] : plan_.volume_form ? 1.0 : a.rho * a.rho;
+    return plan_.rz ? 1.0 / std::fabs(a.x[0]) : plan_.volume_form ? 1.0 : a.rho * a.rho;
   }
   // the mass of the viscosity's pair term m_i m_j Pi_ij: m, or m / sqrt(2 pi R) in the
   // axisymmetric mode (the pair term m_i m_j Pi / (2 pi sqrt(R_i R_j)))

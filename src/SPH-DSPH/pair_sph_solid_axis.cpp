@@ -144,10 +144,18 @@ void PairSPHSolid::refresh_axis_records()
     reflect_vector(rec[m].x);
     reflect_vector(rec[m].v);
     reflect_vector(rec[m].vw);
-    reflect_weighted(rec[m].t);
+    // axis consistent: the odd continuation of t = R sigma; conservative: the even one
+    const bool even = plan_.axis_conservative;
+    if (even)
+      reflect_symmetric(rec[m].t);
+    else
+      reflect_weighted(rec[m].t);
     if (plan_.astress) {
       std::memcpy(atoms_.rstress[m], atoms_.rstress[b], 6 * sizeof(double));
-      reflect_weighted(atoms_.rstress[m]);
+      if (even)
+        reflect_symmetric(atoms_.rstress[m]);
+      else
+        reflect_weighted(atoms_.rstress[m]);
     }
     double *row = axis_.rows[m];
     std::memcpy(row, axis_.rows[b], STATE_COLUMNS * sizeof(double));
