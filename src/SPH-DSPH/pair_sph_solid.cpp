@@ -484,7 +484,7 @@ void PairSPHSolid::make_plan()
   for (int i = 1; i <= atom->ntypes; ++i)
     all_gas = all_gas && materials_[i].eos.kind == SPHDSPH::EquationOfState::IDEAL_GAS &&
         materials_[i].strength.kind == SPHDSPH::Strength::NONE;
-  const bool gas_default = riemann && all_gas && o.density == EST_DSPH;
+  const bool gas_default = riemann && all_gas && o.density == EST_DSPH && !o.axisymmetric;
   const int form = o.density_form >= 0 ? o.density_form : gas_default ? 2 : 0;
   p.summation = form >= 1;
   p.interface_summation = form == 2;

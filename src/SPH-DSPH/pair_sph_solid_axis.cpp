@@ -28,7 +28,7 @@
 using namespace LAMMPS_NS;
 using namespace SPHDSPH;
 
-static constexpr const char *STYLE = "pair_style sph/solid";
+static constexpr const char *STYLE = "Pair sph/solid";
 
 const int *PairSPHSolid::pass_types() const
 {
