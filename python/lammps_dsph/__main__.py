@@ -40,6 +40,9 @@ JOBS: dict[str, Job] = {j.name: j for j in (
         "verify.stability"),
     Job("taylor", "Taylor bar impact against experiment, with smd/tlsph; --dt-series adds the time-step series",
         "verify.taylor"),
+    Job("axisymmetric", "the exact checks of the r-z mode: breathing cylinder (resolution and time-step "
+        "series, both axis continuations) and homologous expansion (examples/axisymmetric)",
+        "verify.axisymmetric"),
     Job("taylor-profile", "profile error of a Taylor-bar final dump against the measured profile "
         "(examples/taylor-bar)", "verify.taylor_profile"),
     Job("piston", "the elastic-plastic piston against its exact answer: resolution and time-step series, "
