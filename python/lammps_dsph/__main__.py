@@ -43,6 +43,11 @@ JOBS: dict[str, Job] = {j.name: j for j in (
     Job("axisymmetric", "the exact checks of the r-z mode: breathing cylinder (resolution and time-step "
         "series, both axis continuations) and homologous expansion (examples/axisymmetric)",
         "verify.axisymmetric"),
+    Job("taylor-rz", "the Taylor bar in r-z: resolution and time-step series against the experiments and "
+        "measured profiles (examples/taylor-bar/results-rz.json)", "verify.axisymmetric", "taylor_job",
+        "add_taylor_arguments"),
+    Job("rod-plate", "a steel rod onto an aluminium plate: r-z against 3D at the same spacing, and the r-z "
+        "resolution series (examples/rod-plate)", "verify.axisymmetric", "rod_plate_job", "add_rod_plate_arguments"),
     Job("taylor-profile", "profile error of a Taylor-bar final dump against the measured profile "
         "(examples/taylor-bar)", "verify.taylor_profile"),
     Job("piston", "the elastic-plastic piston against its exact answer: resolution and time-step series, "

@@ -1,8 +1,11 @@
-"""The exact checks of the axisymmetric (r-z) mode (examples/axisymmetric): the breathing
-mode of a long elastic cylinder against the root of its Bessel-function equation, with
-its resolution and time-step series and the energy error of both axis continuations
-against run time, and the homologous expansion against the continuity update's discrete
-answer; writes results.json and breathing.png."""
+"""The axisymmetric (r-z) mode's jobs.  ``axisymmetric`` (examples/axisymmetric): the
+breathing mode of a long elastic cylinder against the root of its Bessel-function
+equation, with its resolution and time-step series and the energy error of both axis
+continuations against run time, and the homologous expansion against the continuity
+update's discrete answer.  ``taylor-rz`` (examples/taylor-bar): the Taylor bar in r-z,
+resolution and time-step series, against the experiments and measured profiles.
+``rod-plate`` (examples/rod-plate): a steel rod onto an aluminium plate, r-z against 3D
+at the same spacing, and the r-z resolution series."""
 
 from __future__ import annotations
 
@@ -17,6 +20,8 @@ from ..runs import Run, run_deck
 from ..session import repo_root
 from .plots import decorate, pyplot, save
 from .rz_exact import ElasticCylinder, breathing_mode, midpoint_homologous_density
+from .taylor_profile import load_measured, profile_error, simulated_profile
+from .taylor_runs import spacing
 
 # the decks' steel (in.breathing) and the homologous medium (in.homologous)
 RHO0, C0, G, RADIUS = 7850.0, 4496.7, 7.752e10, 0.01
@@ -117,3 +122,118 @@ def job(args: argparse.Namespace) -> int:
     print(json.dumps({k: v for k, v in data.items() if k != "breathing"}, indent=1))
     print(f"Figure: {os.path.join(example, 'breathing.png')}   Metrics: {os.path.join(example, 'results.json')}")
     return 0
+
+
+# ------------------------------------------------------------------ Taylor bar in r-z
+
+# material: (impact speed m/s, measured L_f mm, measured D_f mm) (examples/taylor-bar)
+TAYLOR: dict[str, tuple[float, float, float]] = {"copper": (190.0, 16.21, 13.56), "steel": (208.0, 22.48, 11.1)}
+TAYLOR_RINGS: tuple[int, ...] = (12, 24, 48, 96)
+
+
+def taylor_rz(deck: str, material: str, n: int, cfl: float = 0.3, axis: str = "consistent",
+              out_dir: str | None = None) -> dict[str, object]:
+    """One r-z Taylor run at D0/dx = n: L_f, D_f (mm), the energy split, the profile error
+    against the measured profile, the loop time."""
+    speed, l_exp, d_exp = TAYLOR[material]
+    dx = spacing(n)
+    run = run_deck(deck, {"material": material, "V": speed, "dx": repr(dx), "cfl": cfl, "pairx": f"axis {axis}"},
+                   out_dir=out_dir, label=f"taylor-rz {material} n={n} cfl={cfl} {axis}", timeout=7200.0)
+    row: dict[str, object] = {"material": material, "n": n, "cfl": cfl, "axis": axis, "completed": run.completed}
+    if not run.completed:
+        row["error"] = run.error
+        return row
+    final, energy = run.result_line("TAYLOR_FINAL"), run.result_line("TAYLOR_ENERGY")
+    length, diam = 1e3 * final.number("length"), 1e3 * final.number("diam")
+    row.update(L_mm=length, D_mm=diam, L_err=length / l_exp - 1.0, D_err=diam / d_exp - 1.0,
+               ebal=final.number("ebal"), loop_time_s=run.loop_time, atoms=run.atoms, steps=run.steps,
+               energy={k: energy.number(k) for k in ("plastic", "elastic", "heat", "friction", "kinetic")})
+    if run.final is not None:
+        pos = np.column_stack([run.final["x"], 0.0 * run.final["x"], run.final["y"]])
+        computed = simulated_profile(pos, dx, axis=(0.0, 0.0))
+        row["profile_error"] = profile_error(computed, load_measured(material)).error
+    return row
+
+
+def extrapolate(values: Sequence[float]) -> tuple[float, float]:
+    """Richardson extrapolation of the last three values of a series at ratio 2: (limit, order)."""
+    a, b, c = values[-3:]
+    if (a - b) * (b - c) <= 0.0:
+        return float("nan"), float("nan")
+    p = float(np.log2((a - b) / (b - c)))
+    return c - (b - c) / (2.0**p - 1.0), p
+
+
+def taylor_job_rows(example_dir: str, rings: Sequence[int]) -> dict[str, object]:
+    deck = os.path.join(example_dir, "in.taylor-bar-rz")
+    rows = []
+    for material in TAYLOR:
+        for n in rings:
+            keep = os.path.join(example_dir, "out-rz", f"{material}-{n}") if n == max(rings) else None
+            rows.append(taylor_rz(deck, material, n, out_dir=keep))
+            print(f"  taylor-rz {material} n={n}: {rows[-1]}", flush=True)
+    for n in rings[1:3]:
+        rows.append(taylor_rz(deck, "copper", n, cfl=0.15))
+    rows.append(taylor_rz(deck, "copper", rings[2], axis="conservative"))
+    data: dict[str, object] = {"runs": rows}
+    for material in TAYLOR:
+        series = [r for r in rows if r["material"] == material and r["cfl"] == 0.3 and r["axis"] == "consistent"
+                  and r["completed"]]
+        if len(series) >= 3:
+            for q in ("L_mm", "D_mm"):
+                limit, order = extrapolate([float(str(r[q])) for r in series])
+                data[f"{material}_{q}_extrapolated"] = {"value": limit, "order": order}
+    return data
+
+
+def taylor_job(args: argparse.Namespace) -> int:
+    example = os.path.join(repo_root(), "examples", "taylor-bar")
+    data = taylor_job_rows(example, tuple(int(n) for n in args.rings.split(",")))
+    path = os.path.join(example, "results-rz.json")
+    with open(path, "w") as fh:
+        json.dump(data, fh, indent=1)
+        fh.write("\n")
+    print(json.dumps({k: v for k, v in data.items() if k != "runs"}, indent=1))
+    print(f"Metrics: {path}")
+    return 0
+
+
+def add_taylor_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--rings", default=",".join(map(str, TAYLOR_RINGS)),
+                        help="D0/dx of the series (ratio 2 for the extrapolation), comma-separated")
+
+
+# ------------------------------------------------------------------ rod onto plate
+
+ROD_PLATE_KEYS: tuple[str, ...] = ("rod_length", "rod_velocity", "plate_momentum", "penetration", "bulge", "ebal")
+
+
+def rod_plate(deck: str, dx: float) -> dict[str, object]:
+    run = run_deck(deck, {"dx": repr(dx)}, require=(), label=f"{os.path.basename(deck)} dx={dx}", timeout=7200.0)
+    row: dict[str, object] = {"deck": os.path.basename(deck), "dx": dx, "completed": run.completed}
+    if run.completed:
+        line = run.result_line("RODPLATE")
+        row.update({k: line.number(k) for k in ROD_PLATE_KEYS}, loop_time_s=run.loop_time, atoms=run.atoms)
+    else:
+        row["error"] = run.error
+    return row
+
+
+def rod_plate_job(args: argparse.Namespace) -> int:
+    example = os.path.join(repo_root(), "examples", "rod-plate")
+    dx = float(args.dx)
+    rz, three = (rod_plate(os.path.join(example, f"in.rod-plate-{g}"), dx) for g in ("rz", "3d"))
+    series = [rz] + [rod_plate(os.path.join(example, "in.rod-plate-rz"), dx / k) for k in (2, 4)]
+    data: dict[str, object] = {"rz": rz, "3d": three, "rz_series": series}
+    if rz["completed"] and three["completed"]:
+        data["rz_over_3d"] = {k: float(str(rz[k])) / float(str(three[k])) - 1.0 for k in ROD_PLATE_KEYS[:5]}
+        data["cost_ratio_3d_over_rz"] = float(str(three["loop_time_s"])) / float(str(rz["loop_time_s"]))
+    with open(os.path.join(example, "results.json"), "w") as fh:
+        json.dump(data, fh, indent=1)
+        fh.write("\n")
+    print(json.dumps(data, indent=1))
+    return 0
+
+
+def add_rod_plate_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--dx", default="0.0004", help="the spacing of the r-z and 3D pair (m)")
