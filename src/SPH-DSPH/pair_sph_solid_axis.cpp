@@ -157,10 +157,13 @@ void PairSPHSolid::refresh_axis_records()
       else
         reflect_weighted(atoms_.rstress[m]);
     }
-    double *row = axis_.rows[m];
-    std::memcpy(row, axis_.rows[b], STATE_COLUMNS * sizeof(double));
-    reflect_gradient(row + column(LAST_VELGRAD));
-    reflect_gradient(row + column(VELGRAD));
+    // the state the passes read of a neighbour: its last L (riemann reconstruction); its
+    // L (hourglass, limited viscosity) follows in refresh_axis_gradients()
+    if (plan_.reconstruct) {
+      double *last = axis_.rows[m] + column(LAST_VELGRAD);
+      std::memcpy(last, axis_.rows[b] + column(LAST_VELGRAD), 9 * sizeof(double));
+      reflect_gradient(last);
+    }
   }
 }
 
@@ -178,8 +181,10 @@ void PairSPHSolid::refresh_axis_gradients()
       reflect_symmetric(atoms_.bmat[m]);
     }
     if (plan_.vswitch > 0) atoms_.vswitch[m] = atoms_.vswitch[b];
-    double *row = axis_.rows[m];
-    std::memcpy(row + column(VELGRAD), axis_.rows[b] + column(VELGRAD), 9 * sizeof(double));
-    reflect_gradient(row + column(VELGRAD));
+    if (plan_.ghost_velgrad) {
+      double *l = axis_.rows[m] + column(VELGRAD);
+      std::memcpy(l, axis_.rows[b] + column(VELGRAD), 9 * sizeof(double));
+      reflect_gradient(l);
+    }
   }
 }
