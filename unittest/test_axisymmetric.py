@@ -233,3 +233,20 @@ def _rz_deck(pair: str, dim: int = 2, bnd: str = "s p p", mass: str = RZ_MASS, p
 def test_axisymmetric_bad_input_gives_clear_error(run_deck, deck, fragments, nprocs):
     proc = run_deck(deck, nprocs=nprocs, timeout=60)
     assert_lammps_error(proc, "Pair sph/solid", *fragments)
+
+
+def test_uniaxial_piston_along_the_axis_matches_the_plane_strain_answer(run_deck):
+    """A symmetric elastic impact along the axis: before the lateral release arrives the
+    rings near the axis carry the 1D-strain plateau sigma_zz = -rho0 c_L up and
+    sigma_rr = sigma_thetatheta = nu/(1 - nu) sigma_zz within 1.5 % (measured with axis
+    consistent: -0.67 %, +0.46 %, +0.52 %; axis conservative: -1.7 %, -1.6 %, -4.2 %)."""
+    from lammps_dsph.verify.piston import Material
+    from lammps_dsph.verify.rz_exact import piston_plateau
+
+    proc = run_deck(f"include {example('axisymmetric', 'in.piston-rz')}\n")
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    words = next(x for x in proc.stdout.splitlines() if x.startswith("PISTON_RZ")).split()
+    got = {k: float(words[words.index(k) + 1]) for k in ("szz", "srr", "stt")}
+    s_zz, s_rr = piston_plateau(Material(rho0=RHO0, c0=C0, G=G, Y=1e30), 5.0)
+    for key, exact in (("szz", s_zz), ("srr", s_rr), ("stt", s_rr)):
+        assert abs(got[key] / exact - 1.0) < 0.015, (key, got[key], exact)
