@@ -44,7 +44,6 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "fix_sph_solid_dt.h"
 #include "pair_sph_solid.h"
 #include "update.h"
 #include "utils.h"
@@ -53,6 +52,7 @@
 #include "sph_plasticity.h"
 #include "sph_state.h"
 #include "sph_stress_update.h"
+#include "sph_time_step.h"
 
 #include <algorithm>
 #include <cmath>
@@ -265,16 +265,16 @@ void FixSPHSolid::setup(int)
 
   // a fixed time step above the stable one is reported (fix sph/solid/dt adapts it)
   if (modify->get_fix_by_style("^sph/solid/dt$").empty()) {
-    double dt_cfl, dt_acc;
-    int tag;
-    const double stable =
-        FixSPHSolidDt::stable_dt(lmp, pair_, groupbit, 0.5, 0.5, &dt_cfl, &dt_acc, &tag);
-    if (update->dt > stable && comm->me == 0)
+    const SPHDSPH::StepFactors &factors = SPHDSPH::FIXED_STEP_CHECK_FACTORS;
+    const SPHDSPH::StableStep stable =
+        SPHDSPH::stable_step(SPHDSPH::step_criteria(lmp, *pair_, groupbit), factors);
+    if (update->dt > stable.dt && comm->me == 0)
       error->warning(FLERR,
-                     "{}: the time step {} exceeds the stable estimate {} (0.5 h/(c+|v|) = {}, "
-                     "0.5 sqrt(h/|a|) = {}, limited by atom {}); reduce it or use fix "
+                     "{}: the time step {} exceeds the stable estimate {} ({} h/(c+|v|) = {}, "
+                     "{} sqrt(h/|a|) = {}, limited by atom {}); reduce it or use fix "
                      "sph/solid/dt",
-                     STYLE, update->dt, stable, dt_cfl, dt_acc, tag);
+                     STYLE, update->dt, stable.dt, factors.cfl, stable.dt_cfl, factors.accel,
+                     stable.dt_acc, stable.tag);
   }
 }
 
@@ -792,6 +792,21 @@ void FixSPHSolid::restart(char *buf)
   auto list = (double *) buf;
   rates_step_ = (bigint) list[0];
   // the carry keyword of the fix command in the new input takes precedence
+}
+
+/* ----------------------------------------------------------------------
+   "rates_step" (global scalar, bigint): the step whose saved rates a run that
+   starts there carries over instead of the set-up ones (-1: none); null with
+   carry no.  fix sph/solid/dt reads it to continue its own criteria.
+------------------------------------------------------------------------- */
+
+void *FixSPHSolid::extract(const char *name, int &dim)
+{
+  if (std::strcmp(name, "rates_step") == 0) {
+    dim = 0;
+    return carry_ ? &rates_step_ : nullptr;
+  }
+  return nullptr;
 }
 
 double FixSPHSolid::memory_usage()

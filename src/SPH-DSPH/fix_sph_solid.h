@@ -49,10 +49,9 @@ class FixSPHSolid : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
   double compute_vector(int) override;
+  void *extract(const char *, int &) override;
 
   double **state() { return state_; }
-  // true when a run starting at this step replaces the set-up rates by the saved ones
-  bool carries_rates_at(bigint step) const { return carry_ && rates_step_ == step; }
   void communicate_stress();
   // the state at t + dt from this step's velocity gradient (called by the pair
   // style between its gradient and momentum passes), and its ghosts' copies

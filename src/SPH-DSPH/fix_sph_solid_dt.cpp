@@ -5,7 +5,8 @@
      dt = min( C_cfl min_i h_i / (c_i + |v_i|),  C_a min_i sqrt(h_i / |a_i|),  dtmax )
    with c_i the longitudinal sound speed (c^2 = dp/drho + 4G/(3 rho)) times the pair
    style's signal_scale() (lambda_max(B) of the corrected forces, the damped-leapfrog
-   factor of the stress diffusion: doc/fix_sph_solid_dt.rst); the run
+   factor of the stress diffusion: doc/fix_sph_solid_dt.rst), the criterion of
+   sph_time_step.h (which fix sph/solid also checks a fixed time step against); the run
    stops with an error if dt falls below dtmin.  Simulated time stays correct
    (update->atime) and is kept in restart files by LAMMPS.
 
@@ -23,7 +24,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_sph_solid.h"
 #include "force.h"
 #include "modify.h"
 #include "output.h"
@@ -31,17 +31,17 @@
 #include "update.h"
 #include "utils.h"
 
-#include <climits>
 #include <cmath>
-#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using namespace SPHDSPH;
 
 static constexpr const char *STYLE = "Fix sph/solid/dt";
 
 FixSPHSolidDt::FixSPHSolidDt(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), cfl_(0.3), cacc_(0.25), dtmin_(0.0), dtmax_(0.0), dtmin_ratio_(1.0e-3),
+    Fix(lmp, narg, arg), cfl_(ADAPTIVE_STEP_FACTORS.cfl), cacc_(ADAPTIVE_STEP_FACTORS.accel),
+    dtmin_(0.0), dtmax_(0.0), dtmin_ratio_(1.0e-3),
     dt_first_(0.0), egrowth_(0.0), energy0_(0.0), dt_cfl_(0.0), dt_acc_(0.0), limiting_(0),
     crit_{0.0, 0.0, 0, 0}, crit_step_(-1), pair_(nullptr), integrator_(nullptr)
 {
@@ -100,7 +100,19 @@ void FixSPHSolidDt::init()
   if (!pair_) error->all(FLERR, "{} requires pair_style sph/solid (or sph/solid/omp)", STYLE);
   const auto integrators = modify->get_fix_by_style("^sph/solid$");
   if (integrators.empty()) error->all(FLERR, "{} requires fix sph/solid", STYLE);
-  integrator_ = dynamic_cast<FixSPHSolid *>(integrators.front());
+  integrator_ = integrators.front();
+}
+
+/* ----------------------------------------------------------------------
+   whether fix sph/solid replaces the set-up rates by the ones it saved at this
+   step: it publishes that step through extract("rates_step") (null with carry no)
+------------------------------------------------------------------------- */
+
+bool FixSPHSolidDt::integrator_carries_rates() const
+{
+  int dim = -1;
+  const auto *step = (const bigint *) integrator_->extract("rates_step", dim);
+  return step && dim == 0 && *step == update->ntimestep;
 }
 
 /* ----------------------------------------------------------------------
@@ -113,8 +125,8 @@ void FixSPHSolidDt::init()
 void FixSPHSolidDt::setup(int)
 {
   const bigint step = update->ntimestep;
-  if (!(crit_step_ == step && integrator_ && integrator_->carries_rates_at(step))) {
-    crit_ = criteria(lmp, pair_, groupbit);
+  if (!(crit_step_ == step && integrator_carries_rates())) {
+    crit_ = step_criteria(lmp, *pair_, groupbit);
     crit_step_ = -1;    // not an end-of-step evaluation
     dt_first_ = 0.0;
     int tag;
@@ -126,7 +138,7 @@ void FixSPHSolidDt::setup(int)
 
 void FixSPHSolidDt::end_of_step()
 {
-  crit_ = criteria(lmp, pair_, groupbit);
+  crit_ = step_criteria(lmp, *pair_, groupbit);
   crit_step_ = update->ntimestep;
   choose(false);
   if (egrowth_ <= 0.0) return;
@@ -187,68 +199,16 @@ FixSPHSolidDt::Energies FixSPHSolidDt::total_energy(int *fastest_tag,
 }
 
 /* ----------------------------------------------------------------------
-   the two criteria over the group; the limiting atom of each is the one with
-   the smallest ID among equal values, so that it does not depend on the order
-   of the atoms or on the number of ranks
-------------------------------------------------------------------------- */
-
-FixSPHSolidDt::Criteria FixSPHSolidDt::criteria(LAMMPS *lmp, PairSPHSolid *pair, int groupbit)
-{
-  Atom *atom = lmp->atom;
-  double **v = atom->v, **f = atom->f;
-  const double *rmass = atom->rmass, *mass = atom->mass;
-  const int *type = atom->type, *mask = atom->mask;
-  const double *c = pair->sound_speed();
-  const double *cscale = pair->signal_scale();    // corrected momentum: c B_max
-  const double big = std::numeric_limits<double>::max();
-  struct {
-    double value;
-    int tag;
-  } local[2] = {{big, INT_MAX}, {big, INT_MAX}}, global[2];
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(mask[i] & groupbit)) continue;
-    const double h = pair->smoothing_length(type[i]);
-    const double speed = std::sqrt(v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
-    const double m = rmass ? rmass[i] : mass[type[i]];
-    const double acc = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / m;
-    const double ci = c ? (cscale ? c[i] * cscale[i] : c[i]) : 0.0;
-    const double d[2] = {c ? h / (ci + speed) : big, acc > 0.0 ? std::sqrt(h / acc) : big};
-    const int tag = (int) atom->tag[i];
-    for (int k = 0; k < 2; ++k)
-      if (d[k] < local[k].value || (d[k] == local[k].value && tag < local[k].tag)) {
-        local[k].value = d[k];
-        local[k].tag = tag;
-      }
-  }
-  MPI_Allreduce(local, global, 2, MPI_DOUBLE_INT, MPI_MINLOC, lmp->world);
-  Criteria crit;
-  crit.cfl = global[0].value;
-  crit.acc = global[1].value;
-  crit.tag_cfl = global[0].value < big ? global[0].tag : 0;
-  crit.tag_acc = global[1].value < big ? global[1].tag : 0;
-  return crit;
-}
-
-double FixSPHSolidDt::stable_dt(LAMMPS *lmp, PairSPHSolid *pair, int groupbit, double cfl,
-                                double cacc, double *dt_cfl, double *dt_acc, int *limiting_tag)
-{
-  const Criteria crit = criteria(lmp, pair, groupbit);
-  *dt_cfl = cfl * crit.cfl;
-  *dt_acc = cacc * crit.acc;
-  *limiting_tag = *dt_cfl <= *dt_acc ? crit.tag_cfl : crit.tag_acc;
-  return std::fmin(*dt_cfl, *dt_acc);
-}
-
-/* ----------------------------------------------------------------------
    the time step from the criteria crit_ and this fix's keywords
 ------------------------------------------------------------------------- */
 
 void FixSPHSolidDt::choose(bool first)
 {
-  dt_cfl_ = cfl_ * crit_.cfl;
-  dt_acc_ = cacc_ * crit_.acc;
-  limiting_ = dt_cfl_ <= dt_acc_ ? crit_.tag_cfl : crit_.tag_acc;
-  double dt = std::fmin(dt_cfl_, dt_acc_);
+  const StableStep stable = stable_step(crit_, {cfl_, cacc_});
+  dt_cfl_ = stable.dt_cfl;
+  dt_acc_ = stable.dt_acc;
+  limiting_ = stable.tag;
+  double dt = stable.dt;
   if (dtmax_ > 0.0 && dt > dtmax_) dt = dtmax_;
   if (!(dt >= dtmin_) || !std::isfinite(dt) || !(dt > 0.0))
     error->all(FLERR,

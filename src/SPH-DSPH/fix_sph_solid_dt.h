@@ -12,6 +12,7 @@ FixStyle(sph/solid/dt,FixSPHSolidDt);
 #define LMP_FIX_SPH_SOLID_DT_H
 
 #include "fix.h"
+#include "sph_time_step.h"
 
 namespace LAMMPS_NS {
 
@@ -26,20 +27,6 @@ class FixSPHSolidDt : public Fix {
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-
-  // the two stability criteria of the current state, without safety factors:
-  // min_i h_i / (c_i + |v_i|) and min_i sqrt(h_i / |a_i|) over the group (all
-  // ranks), each with the atom that attains it (the smallest ID on a tie)
-  struct Criteria {
-    double cfl, acc;
-    int tag_cfl, tag_acc;
-  };
-  static Criteria criteria(class LAMMPS *lmp, class PairSPHSolid *pair, int groupbit);
-
-  // the stable time step of the current state: CFL and acceleration criteria,
-  // min over atoms, times the safety factors (all ranks)
-  static double stable_dt(class LAMMPS *lmp, class PairSPHSolid *pair, int groupbit, double cfl,
-                          double cacc, double *dt_cfl, double *dt_acc, int *limiting_tag);
 
  private:
   double cfl_, cacc_, dtmin_, dtmax_;
@@ -56,10 +43,11 @@ class FixSPHSolidDt : public Fix {
   // the criteria of the force evaluation of step crit_step_ (-1: none), taken at
   // the end of that step: a run that continues from there takes its first step
   // from them, as the unbroken run did
-  Criteria crit_;
+  SPHDSPH::StepCriteria crit_;
   bigint crit_step_;
   class PairSPHSolid *pair_;
-  class FixSPHSolid *integrator_;
+  Fix *integrator_;    // fix sph/solid, read through its extract() only
+  bool integrator_carries_rates() const;
   void choose(bool first);
 };
 
