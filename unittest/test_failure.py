@@ -141,7 +141,7 @@ def test_brittle_rod_fragments_against_grady(tmp_path):
 
 # ---------------------------------------------------------------- state, output, ranks
 
-FLAW_DECK = """units si
+FLAW_HEAD = """units si
 dimension 2
 boundary s p p
 atom_style sph
@@ -149,8 +149,15 @@ atom_modify map array
 lattice sq 1e-4
 region box block 0 20 0 6 -0.5 0.5
 create_box 1 box
-create_atoms 1 box
-mass 1 $(2500*1e-8)
+"""
+FLAW_CREATE = "create_atoms 1 box\n"
+# the same sites, the right half created first: other IDs for the same positions
+FLAW_CREATE_REVERSED = """region left block INF 9.5 INF INF INF INF
+region right block 9.5 INF INF INF INF INF
+create_atoms 1 region right
+create_atoms 1 region left
+"""
+FLAW_TAIL = """mass 1 $(2500*1e-8)
 set group all sph/rho 2500
 pair_style sph/solid
 pair_coeff 1 1 rho0 2500 h 1.2e-4 eos linear 4000 strength elastic 28e9 failure grady-kipp 1e12 6 5
@@ -158,26 +165,85 @@ fix integrate all sph/solid
 compute d all sph/solid/atom damage
 timestep 1e-9
 run 0
-write_dump all custom flaws.dump id f_integrate[34] c_d modify sort id format float %.17g
+write_dump all custom flaws.dump id x y f_integrate[34] c_d modify sort id format float %.17g
+"""
+FLAW_DECK = FLAW_HEAD + FLAW_CREATE + FLAW_TAIL
+
+
+def _flaw_table(run_deck, create: str, nprocs: int) -> np.ndarray:
+    """Rows id, x, y, flaw strain, damage after run 0, sorted by id."""
+    proc = run_deck(FLAW_HEAD + create + FLAW_TAIL, nprocs=nprocs, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    return np.loadtxt(run_deck.path("flaws.dump"), skiprows=9)
+
+
+def _by_position(data: np.ndarray) -> np.ndarray:
+    """The rows sorted by position (y, then x), without the ID."""
+    return data[np.lexsort((data[:, 1], data[:, 2]))][:, 1:]
+
+
+def test_flaw_thresholds_follow_the_weibull_law(run_deck):
+    data = _flaw_table(run_deck, FLAW_CREATE, 1)
+    # V = dx^2 = 1e-8, k V = 1e4: the median threshold is (ln 2 / 1e4)^(1/6)
+    assert np.median(data[:, 3]) == pytest.approx((math.log(2.0) / 1e4) ** (1.0 / 6.0), rel=0.1)
+    assert np.all(data[:, 4] == 0.0)
+    # u = exp(-k V eps^6) is uniform: its mean is 1/2
+    assert abs(np.mean(np.exp(-1e4 * data[:, 3] ** 6)) - 0.5) < 0.05
+    # and the flaws of neighbouring sites are not correlated
+    flaw = _by_position(data)[:, 2].reshape(6, 21)
+    u = np.exp(-1e4 * flaw ** 6)
+    assert abs(np.corrcoef(u[:, :-1].ravel(), u[:, 1:].ravel())[0, 1]) < 0.25
+
+
+@pytest.mark.mpi
+def test_flaw_thresholds_follow_the_position_not_the_ids_or_ranks(run_deck):
+    """The same lattice, created on 1 and 2 ranks, in another order and renumbered by
+    reset_atoms: the IDs of the sites differ, their flaws do not."""
+    plain = _flaw_table(run_deck, FLAW_CREATE, 1)
+    others = {
+        "2 ranks": _flaw_table(run_deck, FLAW_CREATE, 2),
+        "reversed creation": _flaw_table(run_deck, FLAW_CREATE_REVERSED, 1),
+        "reversed creation, 2 ranks": _flaw_table(run_deck, FLAW_CREATE_REVERSED, 2),
+        "reset_atoms id sort yes, 2 ranks": _flaw_table(
+            run_deck, FLAW_CREATE + "mass 1 1\nreset_atoms id sort yes\n", 2),
+    }
+    assert len(plain) == 126
+    for label, data in others.items():
+        # the runs number the sites differently (else the test would show nothing) ...
+        if label != "reset_atoms id sort yes, 2 ranks":
+            assert not np.array_equal(data[:, 1:3], plain[:, 1:3]), label
+        # ... and give each site the same flaw, to the bit
+        assert np.array_equal(_by_position(data), _by_position(plain)), label
+
+
+FLAW_MOVE = "displace_atoms all move 0.37e-4 0.21e-4 0 units box\n"
+FLAW_WRITE = FLAW_DECK + FLAW_MOVE + "write_restart flaws.restart\n"
+FLAW_READ = """read_restart flaws.restart
+fix integrate all sph/solid
+compute d all sph/solid/atom damage
+timestep 1e-9
+run 0
+write_dump all custom flaws.dump id x y f_integrate[34] c_d modify sort id format float %.17g
 """
 
 
 @pytest.mark.parametrize("nprocs", [1, 2])
-def test_flaw_thresholds_do_not_depend_on_the_ranks(run_deck, nprocs):
-    proc = run_deck(FLAW_DECK, nprocs=nprocs, timeout=120)
+def test_flaw_thresholds_are_restarted(run_deck, nprocs):
+    """A restarted atom keeps its flaw, though it has moved since it was drawn: the flaw
+    comes from the position at the first set-up only."""
+    proc = run_deck(FLAW_WRITE, nprocs=nprocs, timeout=120)
     assert proc.returncode == 0, proc.stdout[-2000:]
-    data = np.loadtxt(run_deck.path("flaws.dump"), skiprows=9)
-    # V = dx^2 = 1e-8, k V = 1e4: the median threshold is (ln 2 / 1e4)^(1/6)
-    assert np.median(data[:, 1]) == pytest.approx((math.log(2.0) / 1e4) ** (1.0 / 6.0), rel=0.1)
-    assert np.all(data[:, 2] == 0.0)
-    ref = 1e4 * data[:, 1] ** 6
-    # u = exp(-k V eps^6) is uniform: its mean is 1/2
-    assert abs(np.mean(np.exp(-ref)) - 0.5) < 0.05
-    np.save(run_deck.path(f"flaws-{nprocs}.npy"), data)
-    if nprocs == 2:
-        one = run_deck(FLAW_DECK, nprocs=1, timeout=120)
-        assert one.returncode == 0
-        assert np.array_equal(np.loadtxt(run_deck.path("flaws.dump"), skiprows=9), data)
+    before = np.loadtxt(run_deck.path("flaws.dump"), skiprows=9)
+    proc = run_deck(FLAW_READ, name="in.read", nprocs=nprocs, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    after = np.loadtxt(run_deck.path("flaws.dump"), skiprows=9)
+    assert np.array_equal(after[:, 0], before[:, 0])
+    assert np.allclose(after[:, 1] - before[:, 1], 0.37e-4, rtol=0, atol=1e-12)
+    assert np.array_equal(after[:, 3], before[:, 3])
+    # drawn at the moved positions, they would differ
+    moved = _flaw_table(run_deck, FLAW_CREATE + FLAW_MOVE, nprocs)
+    assert np.allclose(_by_position(moved)[:, :2], _by_position(after)[:, :2], rtol=0, atol=1e-12)
+    assert np.count_nonzero(_by_position(moved)[:, 2] != _by_position(after)[:, 2]) > 100
 
 
 SPALL_RESTART = """units si

@@ -568,14 +568,16 @@ void FixSPHSolid::damage_stage(const Material &mat, int i, double rho, double e,
 
 /* ----------------------------------------------------------------------
    the weakest flaw of each atom of a grady-kipp material that has none yet
-   (new atoms; restarted atoms keep theirs): from a uniform number of its ID
-   and the seed, so that the flaws do not depend on the ranks
+   (new atoms; restarted atoms keep theirs): from a uniform number of its
+   position at this set-up and the seed, as velocity ... loop geom draws its
+   velocities, so that the flaws depend neither on the ranks nor on the IDs
+   (create_atoms numbers the atoms by rank)
 ------------------------------------------------------------------------- */
 
 void FixSPHSolid::assign_flaws()
 {
   const int *type = atom->type;
-  const tagint *tag = atom->tag;
+  double **x = atom->x;
   const double *rmass = atom->rmass, *mass = atom->mass;
   for (int i = 0; i < atom->nlocal; ++i) {
     const Material &mat = pair_->material(type[i]);
@@ -583,7 +585,7 @@ void FixSPHSolid::assign_flaws()
     const Failure &f = mat.failure;
     const double V = (rmass ? rmass[i] : mass[type[i]]) / mat.rho0;
     state_[i][C_FLAW] =
-        failure::weakest_flaw_strain(f.k, f.m, V, failure::atom_uniform(tag[i], f.seed));
+        failure::weakest_flaw_strain(f.k, f.m, V, failure::position_uniform(x[i], f.seed));
   }
 }
 

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace LAMMPS_NS {
 namespace SPHDSPH {
@@ -114,14 +115,26 @@ inline double jc_damage(double D0, double depsp, double eps_f)
   return D < 1.0 ? D : 1.0;
 }
 
-// A uniform number in (0, 1) of an atom ID and a seed: the same on any number
-// of ranks and in any order of the atoms (splitmix64 finaliser of the two)
-inline double atom_uniform(int64_t tag, int seed)
+// A uniform number in (0, 1) of a position and a seed: the bit patterns of the
+// three coordinates (-0 taken as +0) chained through the splitmix64 finaliser.
+// An atom created at the same place gets the same number on any number of ranks,
+// whatever its ID (create_atoms numbers the atoms by rank)
+inline uint64_t mix_bits(uint64_t z)
 {
-  uint64_t z = (uint64_t) tag * 0x9E3779B97F4A7C15ULL + (uint64_t) (uint32_t) seed * 0xD1B54A32D192ED03ULL;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
+  return z ^ (z >> 31);
+}
+
+inline double position_uniform(const double *x, int seed)
+{
+  uint64_t z = mix_bits((uint64_t) (uint32_t) seed * 0xD1B54A32D192ED03ULL + 0x2545F4914F6CDD1DULL);
+  for (int k = 0; k < 3; ++k) {
+    const double c = x[k] == 0.0 ? 0.0 : x[k];
+    uint64_t bits;
+    std::memcpy(&bits, &c, sizeof(bits));
+    z = mix_bits(z + 0x9E3779B97F4A7C15ULL * (uint64_t) (k + 1) + bits);
+  }
   return ((double) (z >> 11) + 0.5) * (1.0 / 9007199254740992.0);    // (0, 1)
 }
 

@@ -442,11 +442,18 @@ static void test_failure()
   int below = 0;
   const int natoms = 200000;
   const double kV = 1e6, m = 4.0, eps = std::pow(std::log(2.0) / kV, 0.25);    // median
-  for (int i = 1; i <= natoms; ++i)
-    if (weakest_flaw_strain(kV, m, 1.0, atom_uniform(i, 7)) < eps) ++below;
+  for (int i = 0; i < natoms; ++i) {    // the sites of a 500 x 400 lattice of spacing 1e-4
+    const double x[3] = {1.0e-4 * (i % 500), 1.0e-4 * (i / 500), 0.0};
+    if (weakest_flaw_strain(kV, m, 1.0, position_uniform(x, 7)) < eps) ++below;
+  }
   check(std::fabs(below / (double) natoms - 0.5) < 0.005, "flaw thresholds: Weibull median");
-  check(atom_uniform(12, 3) == atom_uniform(12, 3) && atom_uniform(12, 3) != atom_uniform(12, 4),
-        "atom_uniform: a function of the ID and the seed");
+  const double xa[3] = {1.0e-3, -2.0e-3, 0.0}, xb[3] = {1.0e-3, -2.0e-3, -0.0},
+               xc[3] = {-2.0e-3, 1.0e-3, 0.0};
+  check(position_uniform(xa, 3) == position_uniform(xb, 3) &&
+            position_uniform(xa, 3) != position_uniform(xa, 4) &&
+            position_uniform(xa, 3) != position_uniform(xc, 3),
+        "position_uniform: a function of the position (-0 = +0, x and y not exchangeable) "
+        "and the seed");
   check(active_flaws(1e6, 4.0, 1.0, 0.03, 0.02) == 0.0, "no active flaw below the weakest");
   check(close(active_flaws(1e6, 4.0, 1.0, 0.03, 0.04), 1.0 + 1e6 * (std::pow(0.04, 4) - std::pow(0.03, 4)), 1e-14),
         "active flaws");
