@@ -1,6 +1,6 @@
 """Particle-steps per second of sph/solid against LAMMPS's own SPH styles, measured in
 one session and interleaved (timings live here, never in tests); the sections (styles,
-threads, mpi, scaling, balance, failure) are described in bench/README.md.  Writes
+fair, threads, mpi, scaling, balance, failure) are described in bench/README.md.  Writes
 bench/results.json and bench/scaling.png and prints the tables; the decks are
 bench/in.bench and bench/in.bench-impact, every run through runs.run_deck.
 
@@ -48,6 +48,28 @@ STYLES = [
     Config(FULL_DSPH, {"style": "solidfull", "scheme": "dsph"}),
     Config("sph/solid MG + JC, SPH, two bodies", {"style": "solidfull", "scheme": "sph", "bodies": "2"}),
     Config("sph/solid MG + JC, DSPH, two bodies", {"style": "solidfull", "scheme": "dsph", "bodies": "2"}),
+]
+# sph/solid against smd/ulsph at its own kernel support and as LAMMPS's examples run it
+# (adaptive radius); smd/ulsph with newton off, as LAMMPS's MACHDYN examples: with newton
+# on it drops the j-side of the pairs with a ghost atom (bench/README.md), so those rows
+# are kept only to show what the former bench row measured
+FAIR_SOLID = "sph/solid, default full solid"
+FAIR_FLUID = "sph/solid, SPH-density Tait fluid"
+FAIR_SAME = "smd/ulsph, same support"
+FAIR_SAME_GC = "smd/ulsph, same support, *GRADIENT_CORRECTION"
+FAIR_ADAPTIVE = "smd/ulsph, adjust_radius 1.01 10 15 (LAMMPS's examples)"
+FAIR = [
+    Config(FAIR_SOLID, {"style": "solidfull", "scheme": "dsph"}),
+    Config(FAIR_SAME, {"style": "ulsph", "ulsph_radius": "fixed", "newton": "off"}),
+    Config(FAIR_SAME_GC, {"style": "ulsph", "ulsph_radius": "fixed", "newton": "off",
+                          "ulsph_gradient": "GRADIENT_CORRECTION"}),
+    Config(FAIR_ADAPTIVE, {"style": "ulsph", "ulsph_radius": "adaptive", "newton": "off"}),
+    Config(FAIR_SAME + ", newton on", {"style": "ulsph", "ulsph_radius": "fixed", "newton": "on"}),
+    Config(FAIR_SAME_GC + ", newton on", {"style": "ulsph", "ulsph_radius": "fixed", "newton": "on",
+                                          "ulsph_gradient": "GRADIENT_CORRECTION"}),
+    Config(FAIR_ADAPTIVE + ", newton on", {"style": "ulsph", "ulsph_radius": "adaptive", "newton": "on"}),
+    Config(TAIT, {"style": "taitwater"}),
+    Config(FAIR_FLUID, {"style": "solidfluid", "scheme": "sph"}),
 ]
 THREADS = [
     Config("sph/solid (half list), 1 thread", {"style": "solidfull", "scheme": "dsph"}),
@@ -132,7 +154,8 @@ def interleaved(progress: Progress, configs: Sequence[Config], repeat: int,
             out[label] = {"failed": True}
             continue
         rates = [s.psteps_per_s for s in ss]
-        out[label] = dict(ss[-1].as_dict(), psteps_per_s=statistics.median(rates), samples=rates)
+        out[label] = dict(ss[-1].as_dict(), psteps_per_s=statistics.median(rates), best_psteps_per_s=max(rates),
+                          samples=rates)
     return out
 
 
@@ -164,6 +187,49 @@ def styles_section(progress: Progress, args: argparse.Namespace) -> dict[str, An
         ratios["dsph_over_sph_cost_two_bodies"] = two_sph / two_dsph
     print("cost ratios:", {k: round(v, 3) for k, v in ratios.items()})
     return {"runs": res, "cost_ratios": ratios}
+
+
+def fair_section(progress: Progress, args: argparse.Namespace) -> dict[str, Any]:
+    """sph/solid's ratio to smd/ulsph at the same support (with and without gradient
+    correction) and with the adaptive radius, and the fluids' to sph/taitwater: the best
+    of the interleaved rounds."""
+    load_before = _load_average()
+    res = interleaved(progress, FAIR, args.repeat, {"N": str(args.N), "steps": str(args.steps)})
+
+    def best(key: str) -> float | None:
+        value = res.get(key, {}).get("best_psteps_per_s")
+        return float(value) if value else None
+
+    solid, tait = best(FAIR_SOLID), best(TAIT)
+    print(f"\n{'run (best of ' + str(args.repeat) + ')':62s} {'M p-steps/s':>12s} {'neighbours':>11s} "
+          f"{'ratio':>16s}")
+    ratios: dict[str, float] = {}
+    for c in FAIR:
+        r, rate = res.get(c.label, {}), best(c.label)
+        if rate is None:
+            print(f"{c.label:62s} FAILED")
+            continue
+        text = ""
+        if c.variables["style"] == "ulsph" and solid:
+            ratios[f"sph/solid / {c.label}"] = solid / rate
+            text = f"{solid / rate:.2f}x (sph/solid)"
+        elif c.label == FAIR_FLUID and tait:
+            ratios[f"{c.label} / {TAIT}"] = rate / tait
+            text = f"{rate / tait:.2f}x of taitwater"
+        print(f"{c.label:62s} {rate / 1e6:12.3f} {r.get('neighbours', 0):11d} {text:>16s}")
+    load_after = _load_average()
+    print(f"load average (1, 5, 15 min) before {load_before}, after {load_after}")
+    return {"runs": res, "ratios_best": ratios, "load_average_before": load_before,
+            "load_average_after": load_after}
+
+
+def _load_average() -> list[float] | None:
+    """The machine's load average over 1, 5 and 15 minutes (None where unknown)."""
+    try:
+        with open("/proc/loadavg") as fh:
+            return [float(x) for x in fh.read().split()[:3]]
+    except OSError:
+        return None
 
 
 def threads_section(progress: Progress, args: argparse.Namespace) -> dict[str, Any]:
@@ -259,7 +325,7 @@ def failure_section(progress: Progress, args: argparse.Namespace) -> dict[str, A
     return out
 
 
-SECTIONS = {"styles": styles_section, "threads": threads_section, "mpi": mpi_section,
+SECTIONS = {"styles": styles_section, "fair": fair_section, "threads": threads_section, "mpi": mpi_section,
             "scaling": scaling_section, "balance": balance_section, "failure": failure_section}
 
 
@@ -269,6 +335,8 @@ def costs(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
     for name in names:
         if name == "styles":
             out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in STYLES]
+        elif name == "fair":
+            out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in FAIR]
         elif name == "threads":
             out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in THREADS]
         elif name == "mpi":
@@ -308,7 +376,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--N", type=int, default=30, help="particles per side of the 3D block")
     parser.add_argument("--steps", type=int, default=200)
     parser.add_argument("--repeat", type=int, default=2, help="rounds of the interleaved sections")
-    parser.add_argument("--sections", default="styles,threads,mpi,scaling,balance")
+    parser.add_argument("--sections", default="styles,fair,threads,mpi,scaling,balance")
     parser.add_argument("--scaling-max", type=int, default=1_000_000, help="largest particle count of 'scaling'")
 
 
