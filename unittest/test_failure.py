@@ -13,8 +13,9 @@ fragments write the full series to the examples' results.json):
     80 / 160 (cfl 0.15); 0.83 / 0.81 / 0.80 at cfl 0.3 / 0.15 / 0.075 (n = 80).
   jc tension: eps_p at failure 0.2632 / 0.2692 / 0.2741 at ny = 4 / 6 / 10,
     eps_f(1/3) = 0.2820; the same to 4 digits at cfl 0.3 / 0.15 / 0.075.
-  brittle rod: mean fragment 3.32 / 1.02 mm at rates 1e3 / 4e3 (4 seeds), predicted
-    2.74 / 0.84 mm; size ratio 0.307, predicted 4^(-6/7) = 0.305.
+  brittle rod: mean fragment 3.26 / 1.03 mm at rates 1e3 / 4e3 (4 seeds; flaws drawn
+    from the positions), predicted 2.74 / 0.84 mm; size ratio 0.317, predicted
+    4^(-6/7) = 0.305.
 """
 
 from __future__ import annotations
@@ -129,8 +130,10 @@ def test_fragment_size_prediction_quadrature_matches_the_closed_form():
 @pytest.mark.slow
 def test_brittle_rod_fragments_against_grady(tmp_path):
     """Mean fragment size at two strain rates against the survival-statistics size of
-    the model's flaws (measured 1.21-1.22 times it), and the rate exponent m/(m+1)."""
-    runs = {rate: [run_rod(rate, seed, workdir=str(tmp_path)) for seed in (1, 2)] for rate in (1e3, 4e3)}
+    the model's flaws (measured 1.19 and 1.23 times it), and the rate exponent m/(m+1):
+    the size ratio of the 4 seeds is 1.04 times 4^(-6/7), with a standard error of 7 %
+    (that of the seeds' mean sizes; two seeds alone scatter by about 10 %)."""
+    runs = {rate: [run_rod(rate, seed, workdir=str(tmp_path)) for seed in (1, 2, 3, 4)] for rate in (1e3, 4e3)}
     mean = {rate: np.mean([s for r in rs for s in r["sizes"][1:-1]]) for rate, rs in runs.items()}
     for rate, rs in runs.items():
         ratio = mean[rate] / rs[0]["predicted_size"]
