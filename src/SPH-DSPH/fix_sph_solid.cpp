@@ -44,7 +44,6 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "fix_sph_solid_dt.h"
 #include "pair_sph_solid.h"
 #include "update.h"
 #include "utils.h"
@@ -53,6 +52,7 @@
 #include "sph_plasticity.h"
 #include "sph_state.h"
 #include "sph_stress_update.h"
+#include "sph_time_step.h"
 
 #include <algorithm>
 #include <cmath>
@@ -265,16 +265,16 @@ void FixSPHSolid::setup(int)
 
   // a fixed time step above the stable one is reported (fix sph/solid/dt adapts it)
   if (modify->get_fix_by_style("^sph/solid/dt$").empty()) {
-    double dt_cfl, dt_acc;
-    int tag;
-    const double stable =
-        FixSPHSolidDt::stable_dt(lmp, pair_, groupbit, 0.5, 0.5, &dt_cfl, &dt_acc, &tag);
-    if (update->dt > stable && comm->me == 0)
+    const SPHDSPH::StepFactors &factors = SPHDSPH::FIXED_STEP_CHECK_FACTORS;
+    const SPHDSPH::StableStep stable =
+        SPHDSPH::stable_step(SPHDSPH::step_criteria(lmp, *pair_, groupbit), factors);
+    if (update->dt > stable.dt && comm->me == 0)
       error->warning(FLERR,
-                     "{}: the time step {} exceeds the stable estimate {} (0.5 h/(c+|v|) = {}, "
-                     "0.5 sqrt(h/|a|) = {}, limited by atom {}); reduce it or use fix "
+                     "{}: the time step {} exceeds the stable estimate {} ({} h/(c+|v|) = {}, "
+                     "{} sqrt(h/|a|) = {}, limited by atom {}); reduce it or use fix "
                      "sph/solid/dt",
-                     STYLE, update->dt, stable, dt_cfl, dt_acc, tag);
+                     STYLE, update->dt, stable.dt, factors.cfl, stable.dt_cfl, factors.accel,
+                     stable.dt_acc, stable.tag);
   }
 }
 
@@ -568,14 +568,16 @@ void FixSPHSolid::damage_stage(const Material &mat, int i, double rho, double e,
 
 /* ----------------------------------------------------------------------
    the weakest flaw of each atom of a grady-kipp material that has none yet
-   (new atoms; restarted atoms keep theirs): from a uniform number of its ID
-   and the seed, so that the flaws do not depend on the ranks
+   (new atoms; restarted atoms keep theirs): from a uniform number of its
+   position at this set-up and the seed, as velocity ... loop geom draws its
+   velocities, so that the flaws depend neither on the ranks nor on the IDs
+   (create_atoms numbers the atoms by rank)
 ------------------------------------------------------------------------- */
 
 void FixSPHSolid::assign_flaws()
 {
   const int *type = atom->type;
-  const tagint *tag = atom->tag;
+  double **x = atom->x;
   const double *rmass = atom->rmass, *mass = atom->mass;
   for (int i = 0; i < atom->nlocal; ++i) {
     const Material &mat = pair_->material(type[i]);
@@ -583,7 +585,7 @@ void FixSPHSolid::assign_flaws()
     const Failure &f = mat.failure;
     const double V = (rmass ? rmass[i] : mass[type[i]]) / mat.rho0;
     state_[i][C_FLAW] =
-        failure::weakest_flaw_strain(f.k, f.m, V, failure::atom_uniform(tag[i], f.seed));
+        failure::weakest_flaw_strain(f.k, f.m, V, failure::position_uniform(x[i], f.seed));
   }
 }
 
@@ -792,6 +794,21 @@ void FixSPHSolid::restart(char *buf)
   auto list = (double *) buf;
   rates_step_ = (bigint) list[0];
   // the carry keyword of the fix command in the new input takes precedence
+}
+
+/* ----------------------------------------------------------------------
+   "rates_step" (global scalar, bigint): the step whose saved rates a run that
+   starts there carries over instead of the set-up ones (-1: none); null with
+   carry no.  fix sph/solid/dt reads it to continue its own criteria.
+------------------------------------------------------------------------- */
+
+void *FixSPHSolid::extract(const char *name, int &dim)
+{
+  if (std::strcmp(name, "rates_step") == 0) {
+    dim = 0;
+    return carry_ ? &rates_step_ : nullptr;
+  }
+  return nullptr;
 }
 
 double FixSPHSolid::memory_usage()
