@@ -82,9 +82,22 @@ def test_frictionless_block_slides_on(run_deck):
     ("wlo 0 stiffness 1 cutoff 1", ["Fix sph/solid/wall", "face 'wlo' unknown"]),
     ("zlo 0 stiffness -1 cutoff 1", ["Fix sph/solid/wall", "stiffness must be > 0", "-1"]),
     ("zlo 0 stiffness 1 cutoff 1 friction -0.1", ["Fix sph/solid/wall", "friction", ">= 0"]),
-    ("zlo 0 stiffness 1", ["Fix sph/solid/wall", "stiffness K and cutoff delta"]),
+    ("zlo 0 stiffness 1", ["Fix sph/solid/wall", "stiffness K (or stiffness/mass k) and cutoff delta"]),
+    ("zlo 0 stiffness 1 stiffness/mass 1 cutoff 1", ["Fix sph/solid/wall", "one of stiffness and stiffness/mass"]),
+    ("zlo 0 stiffness/mass 0 cutoff 1", ["Fix sph/solid/wall", "stiffness/mass must be > 0", "0"]),
 ])
 def test_bad_input(run_deck, args, fragments):
     deck = SLIDE.format(mu=0.1).replace("fix wall all sph/solid/wall zlo 0.0 stiffness 20 cutoff 0.0005 friction 0.1",
                                         f"fix wall all sph/solid/wall {args}")
     assert_lammps_error(run_deck(deck, timeout=60), *fragments)
+
+
+def test_stiffness_per_mass_is_the_spring_times_the_mass(run_deck):
+    """stiffness/mass k on atoms of mass m is the wall of stiffness K = k m: the same
+    sliding history to round-off (the block's atoms have m = 1e-6 kg)."""
+    k_wall = SLIDE.format(mu=0.1).replace("run 6500", "run 500")
+    per_mass = k_wall.replace("stiffness 20 cutoff", "stiffness/mass 2e7 cutoff")
+    a, b = run_deck(k_wall, name="in.k"), run_deck(per_mass, name="in.kpm")
+    assert a.returncode == 0 and b.returncode == 0, (a.stdout[-2000:], b.stdout[-2000:])
+    ha, hb = _history(a.stdout), _history(b.stdout)
+    assert ha.shape == hb.shape and np.allclose(ha, hb, rtol=1e-12, atol=0.0), (ha[-1], hb[-1])
