@@ -156,7 +156,7 @@ FixSPHSolid::~FixSPHSolid()
 
 int FixSPHSolid::setmask()
 {
-  return INITIAL_INTEGRATE | PRE_REVERSE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | PRE_FORCE | PRE_REVERSE | FINAL_INTEGRATE;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -165,6 +165,7 @@ void FixSPHSolid::init()
 {
   pair_ = PairSPHSolid::find(force);
   if (!pair_) error->all(FLERR, "{} requires pair_style sph/solid (or sph/solid/omp)", STYLE);
+  pair_->attach_state(&state_);
   if (modify->get_fix_by_style("^sph/solid$").size() > 1)
     error->all(FLERR, "{}: only one fix sph/solid may be defined", STYLE);
   if (!motion_ && comm->me == 0) {
@@ -275,6 +276,33 @@ void FixSPHSolid::setup(int)
                      "sph/solid/dt",
                      STYLE, update->dt, stable.dt, factors.cfl, stable.dt_cfl, factors.accel,
                      stable.dt_acc, stable.tag);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the first half of a force evaluation, before the pair style's forces: its
+   estimates from the state at the start of the step (the set-up's: from the
+   initial state), then, in a step, the state at t + dt from this step's L
+------------------------------------------------------------------------- */
+
+void FixSPHSolid::setup_pre_force(int)
+{
+  step_estimates(false);
+}
+
+void FixSPHSolid::pre_force(int)
+{
+  step_estimates(true);
+}
+
+void FixSPHSolid::step_estimates(bool advance)
+{
+  pair_->begin_step();
+  if (pair_->needs_stress_ghosts()) communicate_stress();
+  pair_->estimate_step();
+  if (advance && pair_->velocity_gradient()) {
+    advance_state();
+    communicate_state();
   }
 }
 

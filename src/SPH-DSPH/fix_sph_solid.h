@@ -27,6 +27,8 @@ class FixSPHSolid : public Fix {
   int setmask() override;
   void init() override;
   void setup(int) override;
+  void setup_pre_force(int) override;
+  void pre_force(int) override;
   void initial_integrate(int) override;
   void pre_reverse(int, int) override;
   void final_integrate() override;
@@ -53,13 +55,14 @@ class FixSPHSolid : public Fix {
 
   double **state() { return state_; }
   void communicate_stress();
-  // the state at t + dt from this step's velocity gradient (called by the pair
-  // style between its gradient and momentum passes), and its ghosts' copies
+  // the state at t + dt from this step's velocity gradient (between the pair style's
+  // estimates and its forces, in pre_force), and its ghosts' copies
   void advance_state();
   void communicate_state();
 
  private:
   double **state_;
+  void step_estimates(bool advance);    // pre_force: the pair's estimates, the state update
   double dtv_, dtf_;
   bool carry_;
   bool motion_;    // false: x and v are left to another integrator (e.g. fix nve)

@@ -31,7 +31,6 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_sph_solid.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -55,7 +54,7 @@ static constexpr const char *STYLE = "Pair sph/solid";
 
 PairSPHSolid::PairSPHSolid(LAMMPS *lmp) :
     Pair(lmp), sums_(nullptr), sums_width_(0), grad_width_(0), half_(true), nthreads_(1),
-    forward_mode_(0), nfallback_(0.0), nfallback_local_(0.0), yield_ratio_(0.0), fix_(nullptr),
+    forward_mode_(0), nfallback_(0.0), nfallback_local_(0.0), yield_ratio_(0.0),
     zero_gradient_(false), keep_volumes_(false), density_fn_(nullptr), gradient_fn_(nullptr), momentum_fn_(nullptr),
     fluid_fn_(nullptr), finish_fn_(nullptr), vfull_(nullptr), maxvfull_(0)
 {
@@ -391,12 +390,9 @@ void PairSPHSolid::init_style()
                  "[strength ..]",
                  STYLE, i, i, i);
 
-  auto fixes = modify->get_fix_by_style("^sph/solid$");
-  if (fixes.empty())
+  if (modify->get_fix_by_style("^sph/solid$").empty())
     error->all(FLERR, "{} requires fix sph/solid (it integrates and stores the stress state)",
                STYLE);
-  fix_ = dynamic_cast<FixSPHSolid *>(fixes[0]);
-  if (!fix_) error->all(FLERR, "{}: fix sph/solid is not the SPH-DSPH fix", STYLE);
 
   make_plan();
   if (!plan_.rz) axis_.clear();
@@ -633,21 +629,16 @@ void PairSPHSolid::grow_peratom(int nrows)
 
 /* ---------------------------------------------------------------------- */
 
-void PairSPHSolid::compute(int eflag, int vflag)
+void PairSPHSolid::begin_step()
 {
-  ev_init(eflag, vflag);
   grow_peratom();
-
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
+  const int nall = atom->nlocal + atom->nghost;
   const double *rmass = atom->rmass;
   const double *mass = atom->mass;
   const int *type = atom->type;
   const double *rho = atom->rho;
-  const int inum = list->inum;
   nthreads_ = half_ ? 1 : std::max(1, comm->nthreads);
   if (!fluid_fn_) count_pairs();
-
   for (int i = 0; i < nall; ++i) {
     atoms_.mass[i] = rmass ? rmass[i] : mass[type[i]];
     atoms_.imass[i] = 1.0 / atoms_.mass[i];
@@ -655,19 +646,41 @@ void PairSPHSolid::compute(int eflag, int vflag)
   if (plan_.summation) {
     for (int i = 0; i < nall; ++i) atoms_.volume[i] = atoms_.mass[i] / rho[i];
     clear_sums(S_NDENSITY);
-    run_pass(density_fn_, inum);
+    run_pass(density_fn_, list->inum);
     reverse_sums(S_NDENSITY);
-    density_finish(0, inum);
+    density_finish(0, list->inum);
     comm->forward_comm(this);
   }
-  // the ghosts' deviatoric stress, and their last L for the riemann reconstruction
-  if (plan_.strength || plan_.reconstruct) fix_->communicate_stress();
+}
 
+void PairSPHSolid::estimate_step()
+{
+  const int nall = atom->nlocal + atom->nghost;
   run_pass(&PairSPHSolid::equation_of_state, nall);
   if (plan_.yields && (fluid_fn_ || update->setupflag)) check_yield_surface();
+  if (fluid_fn_) return;    // the fused fluid pass needs no estimate
+  if (solid_atoms_.size() < (size_t) nall) solid_atoms_.resize(nall);
+  run_pass(&PairSPHSolid::pack_solid_atoms, nall);
+  if (plan_.rz) build_axis_images();
+  clear_sums(grad_width_);
+  run_pass(gradient_fn_, list->inum);
+  reverse_sums(grad_width_);
+  nfallback_local_ = run_finish(finish_fn_, list->inum);
+}
+
+void PairSPHSolid::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (!state_)
+    error->all(FLERR, "{}: no fix sph/solid has attached its state (the pair style runs inside "
+               "fix sph/solid's step)", STYLE);
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int inum = list->inum;
+
   if (fluid_fn_) {
     if (zero_gradient_) {
-      double **state = fix_->state();
+      double **state = fix_state();
       for (int i = 0; i < nlocal; ++i) {
         for (int k = 0; k < 9; ++k) state[i][column(VELGRAD) + k] = 0.0;
         state[i][column(FLAG)] = 0.0;
@@ -679,18 +692,9 @@ void PairSPHSolid::compute(int eflag, int vflag)
     run_pass(fluid_fn_, inum);
     nfallback_local_ = 0.0;
   } else {
-    if (solid_atoms_.size() < (size_t) nall) solid_atoms_.resize(nall);
-    run_pass(&PairSPHSolid::pack_solid_atoms, nall);
-    if (plan_.rz) build_axis_images();
-    clear_sums(grad_width_);
-    run_pass(gradient_fn_, inum);
-    reverse_sums(grad_width_);
-    nfallback_local_ = run_finish(finish_fn_, inum);
     if (!update->setupflag) {
-      // a step: the state at t + dt from this L (fix sph/solid's leapfrog), then
+      // a step: fix sph/solid has advanced the state to t + dt from this step's L;
       // the forces from the new state
-      fix_->advance_state();
-      fix_->communicate_state();
       keep_volumes_ = true;
       run_pass(&PairSPHSolid::equation_of_state, nall);
       keep_volumes_ = false;
@@ -797,7 +801,7 @@ int PairSPHSolid::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    double **state = plan_.ghost_velgrad ? fix_->state() : nullptr;
+    double **state = plan_.ghost_velgrad ? fix_state() : nullptr;
     for (int i = 0; i < n; ++i) {
       if (plan_.correction)
         for (int k = 0; k < 6; ++k) buf[m++] = atoms_.bmat[list_[i]][k];
@@ -816,7 +820,7 @@ void PairSPHSolid::unpack_forward_comm(int n, int first, double *buf)
 {
   if (forward_mode_ == 1) {
     int m = 0;
-    double **state = plan_.ghost_velgrad ? fix_->state() : nullptr;
+    double **state = plan_.ghost_velgrad ? fix_state() : nullptr;
     for (int i = first; i < first + n; ++i) {
       if (plan_.correction)
         for (int k = 0; k < 6; ++k) atoms_.bmat[i][k] = buf[m++];

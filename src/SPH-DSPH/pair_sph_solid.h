@@ -23,8 +23,6 @@ PairStyle(sph/solid,PairSPHSolid);
 
 namespace LAMMPS_NS {
 
-class FixSPHSolid;
-
 class PairSPHSolid : public Pair {
  public:
   using Estimate = SPHDSPH::Estimate;
@@ -111,6 +109,15 @@ class PairSPHSolid : public Pair {
 
   // the active pair_style sph/solid or sph/solid/omp (nullptr if none)
   static PairSPHSolid *find(class Force *force);
+
+  // The step as fix sph/solid runs it (its pre_force and setup_pre_force hooks): the
+  // estimates of this step from the state at its start, then the fix advances the state,
+  // then compute() evaluates the forces.  The pair style never calls the fix.
+  void attach_state(double ***state) { state_ = state; }
+  void begin_step();       // per-atom storage, masses, the summation density
+  void estimate_step();    // the equation of state, the kernel sums, L and the rates
+  // the fix communicates the ghosts' stress (and last L) before estimate_step()
+  bool needs_stress_ghosts() const { return plan_.strength || plan_.reconstruct; }
 
   // used by fix sph/solid, fix sph/solid/dt and compute sph/solid/atom
   const SPHDSPH::Material &material(int type) const { return materials_[type]; }
@@ -217,7 +224,9 @@ class PairSPHSolid : public Pair {
   double nfallback_, nfallback_local_;
   double yield_ratio_;
 
-  FixSPHSolid *fix_;
+  // fix sph/solid's per-atom state (sph_state.h), given by the fix (attach_state)
+  double ***state_ = nullptr;
+  double **fix_state() const { return *state_; }
 
   // what the passes read of a neighbour, in one record per atom (64-byte aligned:
   // the gradient pass reads the first cache line only)

@@ -15,7 +15,6 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
-#include "fix_sph_solid.h"
 #include "force.h"
 #include "neigh_list.h"
 #include "update.h"
@@ -37,7 +36,7 @@ const int *PairSPHSolid::pass_types() const
 
 double *const *PairSPHSolid::state_rows() const
 {
-  return plan_.rz ? axis_.rows.data() : fix_->state();
+  return plan_.rz ? axis_.rows.data() : fix_state();
 }
 
 double PairSPHSolid::pair_mass(int i) const
@@ -101,7 +100,7 @@ void PairSPHSolid::build_axis_images()
   solid_atoms_.resize((size_t) nall + nimg);
   axis_.types.assign(type, type + nall);
   for (int b : axis_.source) axis_.types.push_back(type[b]);
-  double **state = fix_->state();
+  double **state = fix_state();
   axis_.rows.assign(state, state + nall);
   axis_.image_state.resize((size_t) nimg * STATE_COLUMNS);
   for (int k = 0; k < nimg; ++k) axis_.rows.push_back(&axis_.image_state[(size_t) k * STATE_COLUMNS]);

@@ -10,7 +10,6 @@
 #include "pair_sph_solid.h"
 
 #include "atom.h"
-#include "fix_sph_solid.h"
 #include "force.h"
 #include "neigh_list.h"
 
@@ -37,7 +36,7 @@ void PairSPHSolid::equation_of_state(int from, int to)
   const double *rho = atom->rho;
   const double *e = atom->esph;
   const int *type = atom->type;
-  double **state = fix_->state();
+  double **state = fix_state();
   AtomScratch &a = atoms_;
   const bool volume_form = plan_.volume_form, strength = plan_.strength, astress = plan_.astress;
   const bool failure = plan_.failure, rz = plan_.rz;
@@ -111,7 +110,7 @@ void PairSPHSolid::artificial_stress(int i, double weight)
 
 void PairSPHSolid::check_yield_surface()
 {
-  double **state = fix_->state();
+  double **state = fix_state();
   const int *type = atom->type;
   double worst = 0.0;
   for (int i = 0; i < atom->nlocal; ++i) {
@@ -133,7 +132,7 @@ void PairSPHSolid::pack_solid_atoms(int from, int to)
   const AtomScratch &s = atoms_;
   double **x = atom->x, **vest = atom->vest;
   const double *rho = atom->rho;
-  double **state = plan_.failure ? fix_->state() : nullptr;
+  double **state = plan_.failure ? fix_state() : nullptr;
   for (int i = from; i < to; ++i) {
     SolidAtom &a = rec[i];
     for (int k = 0; k < 3; ++k) {
@@ -162,7 +161,7 @@ void PairSPHSolid::repack_solid_atoms(int from, int to)
   SolidAtom *rec = solid_atoms_.data();
   const AtomScratch &s = atoms_;
   const double *rho = atom->rho;
-  double **state = fix_->state();
+  double **state = fix_state();
   const bool failure = plan_.failure;
   const bool predicted = !plan_.sph_energy;
   for (int i = from; i < to; ++i) {
@@ -608,7 +607,7 @@ template <int D> double PairSPHSolid::gradient_finish(int iifrom, int iito)
   const double *rho = atom->rho;
   double *drho = atom->drho;
   double *desph = atom->desph;
-  double **state = fix_->state();
+  double **state = fix_state();
   const int *ilist = list->ilist;
   const Plan &pl = plan_;
   const Estimate sd = opt_.density, ss = opt_.strain, se = opt_.energy;
