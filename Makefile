@@ -40,9 +40,9 @@ install: $(STAMP_INSTALL)
 run: install
 	$(PY) -m lammps_dsph run
 
-# the Python package: ruff (lint) and mypy --strict (types), configured in pyproject.toml
+# the Python package and its tests: ruff (lint) and mypy --strict (types), configured in pyproject.toml
 lint: venv
-	$(VENV)/bin/ruff check python/lammps_dsph bench
+	$(VENV)/bin/ruff check python/lammps_dsph python/tests bench
 	$(VENV)/bin/mypy
 
 # every test: the C++ styles (unittest/) and the verification jobs (python/tests/)

@@ -18,6 +18,7 @@ assert, with the growth rate of the largest speed per acoustic time dx/c_L
 from __future__ import annotations
 
 import pytest
+
 from lammps_dsph.verify.common import Variant
 from lammps_dsph.verify.interface_lattice import LOADS, MODES, NOISE, OPTIONS, run_stack
 

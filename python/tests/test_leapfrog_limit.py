@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from lammps_dsph.verify.leapfrog_limit import lattice_limit, operator_max_frequency
-from lammps_dsph.verify.time_step_limit import BULK, C_LONG, CASES, H, SHEAR, criterion_step, measure_case, stable_at
+from lammps_dsph.verify.time_step_limit import BULK, C_LONG, CASES, SHEAR, H, criterion_step, measure_case, stable_at
 
 
 @pytest.mark.slow

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from lammps_dsph.verify.piston import (COPPER, Material, acoustic, front_positions, profiles, solve)
+from lammps_dsph.verify.piston import COPPER, Material, acoustic, front_positions, profiles, solve
 
 SOL = solve(COPPER, 20.0)
 
@@ -137,7 +137,7 @@ def test_acoustic_limit():
 def test_overdriven_single_plastic_shock():
     s = solve(COPPER, 3000.0)
     assert s.hel is None and s.elastic_shock is None
-    ma, mb, mom = _jumps(s.ahead, s.plastic, s.plastic_shock.D)
+    ma, mb, _mom = _jumps(s.ahead, s.plastic, s.plastic_shock.D)
     assert ma == pytest.approx(mb, rel=1e-12)
     assert s.plastic_shock.W > solve(COPPER, 20.0).elastic_shock.W
 

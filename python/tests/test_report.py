@@ -18,7 +18,6 @@ from lammps_dsph.verify.progress import Progress
 from lammps_dsph.verify.riemann import State, star_state
 from lammps_dsph.verify.workprecision import Row, slope
 
-
 # The tests read one quick report, made once (xdist group "report": one worker), in a
 # smaller profile than `report --quick`: the two coarsest resolutions of the bars, the
 # separating blocks and the function tests (the tests read the smallest), every
@@ -104,7 +103,8 @@ def test_bars_smallest_runs(quick):
     # MACHDYN smd/ulsph at n = 25: stress within 15 % (measured 9.5 %), the bars stick like SPH
     assert by[PEER].errors["interface_stress"] < 0.15
     assert by[PEER].errors["striker_residual"] > 0.2               # measured 0.38
-    assert set(by) == {"SPH", "CSPM", "DSPH (paper interface)", "DSPH (contact interface)", "DSPH (Riemann interface, defaults)", PEER}
+    assert set(by) == {"SPH", "CSPM", "DSPH (paper interface)", "DSPH (contact interface)",
+                       "DSPH (Riemann interface, defaults)", PEER}
     # light onto heavy: our schemes only (the peer's deck has a steel striker), and the
     # zone's L1 error is at least the error of its mean (the columns hold the same number
     # of particles, and the mean of |e| >= |the mean of e|)

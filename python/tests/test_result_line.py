@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 
 import pytest
+
 from lammps_dsph.result_line import ResultLine
 
 OUTPUT = """LAMMPS (29 Aug 2024)

@@ -133,8 +133,8 @@ def test_toro_tables_4_2_and_4_3(data, p_ref, u_ref, rl_ref, rr_ref):
 
 def test_tolerance_controls_convergence():
     for data in (SOD, LIU, TORO2, TORO3, TORO4, TORO5):
-        p_lo, u_lo = star_state(*data, GAMMA, tol=1e-6)
-        p_hi, u_hi = star_state(*data, GAMMA, tol=1e-14)
+        p_lo, _u_lo = star_state(*data, GAMMA, tol=1e-6)
+        p_hi, _u_hi = star_state(*data, GAMMA, tol=1e-14)
         assert p_lo == pytest.approx(p_hi, rel=1e-5)
         # the root of the pressure function: f_L + f_R + du = 0 to round-off
         left, right = data

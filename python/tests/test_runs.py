@@ -11,9 +11,9 @@ import pytest
 
 from conftest import example
 from lammps_dsph import inprocess, runs, schemes
+from lammps_dsph.session import open_lammps
 from lammps_dsph.verify import timestep, workprecision
 from lammps_dsph.verify.progress import Progress
-from lammps_dsph.session import open_lammps
 
 BARS = example("bars", "in.bars")
 

@@ -9,9 +9,8 @@ import shutil
 
 import pytest
 
-from lammps_dsph.verify import report, shock_tube
-
 from conftest import EXAMPLES
+from lammps_dsph.verify import report, shock_tube
 
 
 def test_example_writes_its_metrics_and_meets_the_gas_targets(tmp_path):
@@ -39,7 +38,7 @@ def test_example_writes_its_metrics_and_meets_the_gas_targets(tmp_path):
 
 
 def test_refresh_names_its_groups(tmp_path):
-    with pytest.raises(ValueError, match="unknown group 'piston'.*bars.*shock-tubes.*taylor"):
+    with pytest.raises(ValueError, match=r"unknown group 'piston'.*bars.*shock-tubes.*taylor"):
         report.refresh(str(tmp_path), "piston")
     # a folder without a report stops before any run
     with pytest.raises(FileNotFoundError, match="no report to refresh"):

@@ -9,10 +9,10 @@ import pathlib
 import numpy as np
 import pytest
 
+from lammps_dsph.runs import Run
 from lammps_dsph.verify import stability_cases as st
 from lammps_dsph.verify import stability_measures as sm
 from lammps_dsph.verify.common import Variant
-from lammps_dsph.runs import Run
 
 
 def _run(tmp_path: pathlib.Path, case: str, scheme: str, **variables: str) -> Run:
@@ -123,7 +123,7 @@ def test_amin_keeps_the_dsph_whipple_run_stable(tmp_path):
 # stops at step 282, rho < 0, and is no longer claimed here)
 @pytest.mark.slow
 @pytest.mark.parametrize("case,variables", [
-    ("rubber-rings", dict(dx="0.002", every="1", tend="0.006")),
+    ("rubber-rings", {"dx": "0.002", "every": "1", "tend": "0.006"}),
 ])
 def test_trace_density_correction_keeps_dsph_stable(tmp_path, case, variables):
     # the DSPH continuity density with div v = D tr(G)/tr(A) (pair_style sph/solid
@@ -137,9 +137,9 @@ def test_trace_density_correction_keeps_dsph_stable(tmp_path, case, variables):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case,variables", [
-    ("oscillating-plate", dict(dx="0.004", every="1", astress="")),
-    ("rubber-rings", dict(dx="0.002", every="1", tend="0.012", astress="")),
-    ("whipple-shield", dict(dx="0.0005", every="1", dtmin="1e-11")),
+    ("oscillating-plate", {"dx": "0.004", "every": "1", "astress": ""}),
+    ("rubber-rings", {"dx": "0.002", "every": "1", "tend": "0.012", "astress": ""}),
+    ("whipple-shield", {"dx": "0.0005", "every": "1", "dtmin": "1e-11"}),
 ])
 def test_corrected_momentum_keeps_dsph_stable(tmp_path, case, variables):
     # the default (Riemann interface, corrected stress forces: the forces do exactly

@@ -18,7 +18,17 @@ import pytest
 
 from lammps_dsph.session import run_lmp
 from lammps_dsph.verify.taylor import table
-from lammps_dsph.verify.taylor_runs import CASES, D0_MM, L0_MM, Shot, TaylorRun, parse_final, run_case, spacing, taylor_dir
+from lammps_dsph.verify.taylor_runs import (
+    CASES,
+    D0_MM,
+    L0_MM,
+    Shot,
+    TaylorRun,
+    parse_final,
+    run_case,
+    spacing,
+    taylor_dir,
+)
 
 
 @pytest.mark.slow

@@ -6,8 +6,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lammps_dsph.verify.taylor_profile import (Profile, load_measured, plot_profiles, profile_error,
-                                        read_positions, simulated_profile)
+from lammps_dsph.verify.taylor_profile import (
+    Profile,
+    load_measured,
+    plot_profiles,
+    profile_error,
+    read_positions,
+    simulated_profile,
+)
 
 
 def _lattice_rod(shape: Profile, dx: float) -> np.ndarray:
@@ -25,7 +31,7 @@ def _lattice_rod(shape: Profile, dx: float) -> np.ndarray:
 
 def _write_dump(path, pts: np.ndarray) -> None:
     with open(path, "w") as fh:
-        fh.write("ITEM: TIMESTEP\n820\nITEM: NUMBER OF ATOMS\n%d\n" % len(pts))
+        fh.write(f"ITEM: TIMESTEP\n820\nITEM: NUMBER OF ATOMS\n{len(pts)}\n")
         fh.write("ITEM: BOX BOUNDS ss ss ss\n-1 1\n-1 1\n0 1\n")
         fh.write("ITEM: ATOMS id x y z vx vy vz c_solid[8] c_solid[9] c_solid[10]\n")
         for n, (x, y, z) in enumerate(pts, start=1):

@@ -22,6 +22,7 @@ hourglass 0.5 (1, 0) +0.002; the default's (1, 0) at CFL 0.3 / 0.15 / 0.075: 0.0
 from __future__ import annotations
 
 import pytest
+
 from lammps_dsph.verify.common import Variant
 from lammps_dsph.verify.tension_lattice import OPTIONS, Mode, run_mode
 
