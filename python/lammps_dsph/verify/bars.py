@@ -1,8 +1,4 @@
-"""Elastic bars in 1D strain (examples/bars): measured against the exact answers.
-
-The deck is run in process (runs.run_inprocess): the striker and target mean velocities
-are sampled during the run, and the interface stress and velocity at t = T/4, T = 2L/c_L.
-"""
+"""Elastic bars in 1D strain (examples/bars), run in process against the exact answers at t = T/4, T = 2L/c_L."""
 
 from __future__ import annotations
 
@@ -98,9 +94,7 @@ def column_errors(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, ke
 
 
 def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, half_width: float) -> float:
-    """The mean over the particle columns inside |x| < half_width of |mean stress of the
-    column / exact - 1|: the zone's error without the cancellation of errors of opposite
-    sign that its mean stress allows."""
+    """Mean over the columns in |x| < half_width of |column mean stress / exact - 1| (no cancellation)."""
     return float(np.mean(np.abs(list(column_errors(x, stress, dx, exact, np.abs(x) < half_width).values()))))
 
 
@@ -114,9 +108,7 @@ def _interface_stress(x: np.ndarray, types: np.ndarray, sigma_xx: np.ndarray, dx
 
 def _plateau_error(hist: dict[str, list[float]], exact_stress: float,
                    window: tuple[float, float] = (0.15, 0.85)) -> float:
-    """The largest |interface stress / exact - 1| of the samples between window[0] and
-    window[1] of the contact time (nan if none): a contact that breaks up or rattles
-    loses its plateau."""
+    """Largest |interface stress / exact - 1| of the samples in the window of the contact time (nan if none)."""
     errs = [abs(s / exact_stress - 1.0) for t, s in zip(hist["t"], hist["interface_stress"])
             if window[0] <= t <= window[1]]
     return max(errs) if errs else NAN
@@ -180,12 +172,8 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
 def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsph", v: float = 20.0,
              tend: float = 1.5, rows: int = 4, samples: int = 30, variables: Mapping[str, object] | None = None,
              dim: int = 2, stress_column: int = 1, quiet: bool = False, striker: str = "steel") -> BarResult:
-    """Run the bar impact of ``deck`` with a named scheme (examples/common/in.schemes;
-    None: a deck without sph/solid, the MACHDYN peer).
-
-    ``variables``: more deck variables (pairx, visc, cfl, ...).  ``stress_column`` is the
-    0-based column of sigma_xx in the deck's per-atom compute ``solid`` (1 for compute
-    sph/solid/atom; 0 for compute smd/ulsph/stress of the MACHDYN peer deck)."""
+    """The bar impact of ``deck`` with a named scheme (None: the MACHDYN peer deck); ``stress_column``: the
+    0-based column of sigma_xx in the deck's compute ``solid`` (1 for sph/solid/atom, 0 for smd/ulsph/stress)."""
     # the exact answer of the deck's own model (linear EOS in rho, hypoelastic deviator):
     # two shocks; the acoustic answer is its linearisation, 7e-4 (steel) and 8e-4
     # (aluminium) below it at 20 m/s, the size of the errors measured at n = 400
@@ -208,11 +196,8 @@ def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsp
 
 def interface_columns(deck: str, n: int, target: str = "aluminium", scheme: str = "dsph", v: float = 20.0,
                       columns: int = 2) -> dict[int, float]:
-    """The stress near the interface, column by column: at t = T/4 the mean -sigma_xx of
-    each particle column within ``columns`` spacings of the interface (keys -columns ...
-    columns - 1: the column [k dx, (k + 1) dx)), relative to the exact (finite-strain)
-    interface stress, minus 1.  A scheme whose interface treatment is one-sided shows
-    here what the zone mean of run_bars averages away."""
+    """At t = T/4, the mean -sigma_xx of each column [k dx, (k + 1) dx) within ``columns`` spacings of the
+    interface relative to the exact interface stress, minus 1: what the zone mean of run_bars averages away."""
     sigma_star = finite_strain_interface(ELASTIC["steel"], ELASTIC[target], v)[1]
 
     def measure(session: Session) -> dict[int, float]:

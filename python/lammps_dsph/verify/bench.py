@@ -1,11 +1,5 @@
-"""Particle-steps per second of sph/solid against LAMMPS's own SPH styles, measured in
-one session and interleaved (timings live here, never in tests); the sections (styles,
-threads, mpi, scaling, balance, failure) are described in bench/README.md.  Writes
-bench/results.json and bench/scaling.png and prints the tables; the decks are
-bench/in.bench and bench/in.bench-impact, every run through runs.run_deck.
-
-    python -m lammps_dsph bench [--N 30] [--steps 200] [--repeat 2] [--sections ...]
-"""
+"""Particle-steps per second of sph/solid against LAMMPS's own SPH styles, interleaved in one session
+(bench/in.bench, bench/in.bench-impact; sections in bench/README.md); writes bench/results.json and scaling.png."""
 
 from __future__ import annotations
 

@@ -1,12 +1,5 @@
-"""The paper's Section 4 impact cases: variants, runs, results.json and reference logs.
-
-``python -m lammps_dsph case NAME`` runs one case; ``make run`` runs the flagship
-(case 1).  Each case folder under examples/ holds its deck, which includes the common
-scene (examples/common/in.blocks2d) and writes ``history.txt`` and ``final.dump``
-into ``-var out DIR``; a variant is a named scheme (examples/common/in.schemes) plus
-the case's own deck variables.  The measures and figures are in
-lammps_dsph.verify.case_figures.
-"""
+"""The paper's Section 4 impact cases (examples/<case>, on examples/common/in.blocks2d): each variant is a
+named scheme plus deck variables; runs, results.json and reference logs (measures and figures: case_figures)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,4 @@
-"""The report's section on the failure models: the verification examples' series
-(examples/spall, examples/jc-tension, examples/brittle-rod), error and run time per run,
-read from the results.json their jobs write (``python -m lammps_dsph spall``,
-``jc-tension``, ``fragments``); no run of its own."""
+"""The report's section on the failure examples (spall, jc-tension, brittle-rod), read from their results.json."""
 
 from __future__ import annotations
 

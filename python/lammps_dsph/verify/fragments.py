@@ -1,12 +1,5 @@
-"""Dynamic fragmentation of a brittle rod (examples/brittle-rod): the fragments of a run
-against the mean fragment size that Grady's (1981) survival statistics predict for the
-flaws of the failure model (the derivation: examples/brittle-rod/README.md).  With the
-failure delay tau (the time a particle takes to fail) by quadrature; without it in
-closed form, N = m/(m+1) Gamma(m/(m+1)) (k r_a^m)^(1/(m+1)) ((m+1)/(2 c_L))^(m/(m+1))
-fractures per length, so that the size falls as r^(-m/(m+1)).
-
-    python -m lammps_dsph fragments [--out examples/brittle-rod]
-"""
+"""A brittle rod's fragments (examples/brittle-rod) against Grady's (1981) mean fragment size for the flaws
+of the failure model, in closed form and with the failure delay by quadrature (examples/brittle-rod/README.md)."""
 
 from __future__ import annotations
 

@@ -1,10 +1,5 @@
-"""The paper's function tests (Sections 2-3) and their 2D/3D analogues.
-
-Each function runs an example deck of ``examples/function-tests`` in process
-(runs.run_inprocess) and compares the SPH, CSPM and DSPH estimates of compute
-sph/interp with the exact field.  They return the Run with the measurement as its
-``result`` (``.value()`` raises if the run stopped).
-"""
+"""The paper's function tests (Sections 2-3) and their 2D/3D analogues, run in process: the SPH, CSPM and
+DSPH estimates of compute sph/interp against the exact field."""
 
 from __future__ import annotations
 
@@ -49,9 +44,8 @@ class PaperSweep:
 
 
 def paper_sweep(deck: str, xs: Array, ys: Array, k: int = 1) -> Measured[PaperSweep]:
-    """The eq (7)/(9) tests for every (x, y) at resolution k (in.function-tests -var k:
-    20k particles at spacing 1/k, particles 10k+1 and 10k+2 moved by x/k and y/k, the
-    estimates read at particle 10k, x = 10); exact value 100, exact derivative 10."""
+    """The eq (7)/(9) tests for every (x, y) at resolution k (20k particles at spacing 1/k, particles 10k+1
+    and 10k+2 moved by x/k and y/k, read at particle 10k); exact value 100, exact derivative 10."""
 
     def measure(session: Session) -> PaperSweep:
         out = PaperSweep(xs=np.asarray(xs), ys=np.asarray(ys), k=k, natoms=session.natoms())

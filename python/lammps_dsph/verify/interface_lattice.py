@@ -1,12 +1,5 @@
-"""A loaded contact at rest (examples/interface-lattice): a periodic stack of two atom
-types under a uniform stress, seeded with round-off noise or one lattice mode, and the
-growth rate of its largest speed per scheme, option, load and time step.
-
-The exact answer: nothing moves.  A positive growth rate is the scheme's own instability
-at an interface between two types (two bodies pressed together).
-
-    python -m lammps_dsph interface-lattice [--out examples/interface-lattice] [--quick]
-"""
+"""A loaded contact at rest (examples/interface-lattice): the growth rate of round-off or of one lattice
+mode at a compressed interface between two types; exact answer: nothing moves."""
 
 from __future__ import annotations
 
@@ -109,10 +102,8 @@ LOADS = (
 
 
 def growth_rate(time: np.ndarray, vmax: np.ndarray, dx_cl: float, limit: float = LINEAR_LIMIT) -> float:
-    """The exponential rate of the largest speed per acoustic time dx/c_L: the logarithm of
-    the ratio of its maxima over the last and the first fifth of the linear part of the
-    run (up to where it first reaches ``limit``), over the time between their middles.
-    Maxima over windows, so that an oscillating mode's phase does not count."""
+    """Exponential rate of the largest speed per dx/c_L: the log ratio of its maxima over the last and the first
+    fifth of the linear part of the run (up to ``limit``), over the time between their middles."""
     above = np.nonzero(~(vmax < limit))[0]    # (a non-finite speed counts as above)
     end = int(above[0]) + 1 if len(above) else len(time)
     t, v = time[:end] / dx_cl, np.where(np.isfinite(vmax[:end]), vmax[:end], limit)

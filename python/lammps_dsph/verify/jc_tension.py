@@ -1,10 +1,5 @@
-"""A bar in uniaxial tension with Johnson-Cook ductile damage (examples/jc-tension)
-against the Johnson & Cook (1985) failure strain: in uniaxial stress the triaxiality is
-1/3 and, with D4 = D5 = 0, the damage reaches 1 at eps_f(1/3) = D1 + D2 exp(D3 / 3).
-A run measures the plastic strain, triaxiality and position of the first atoms to fail.
-
-    python -m lammps_dsph jc-tension [--out examples/jc-tension]
-"""
+"""A bar in tension with Johnson-Cook damage (examples/jc-tension) against the failure strain at
+triaxiality 1/3, eps_f = D1 + D2 exp(D3 / 3)."""
 
 from __future__ import annotations
 

@@ -1,14 +1,6 @@
-"""The stability limit of the time step of pair sph/solid + fix sph/solid, from the
-energy of the linearised elastic scheme (independent of the C++: numpy only).
-
-Linearised about a stress-free state at rest, the corrected scheme is a spring network
-M u'' = -K u, K = G^T diag(V_i C) G, with G: u -> L the corrected velocity gradient
-and C the elastic moduli; the kick-drift-kick update of fix sph/solid keeps a positive
-modified energy, and so stays bounded, exactly when omega_max dt < 2 (omega_max^2 the
-largest eigenvalue of M^-1 K).  ``lattice_limit`` gives omega_max on a lattice from the
-plane waves, ``operator_max_frequency`` for any particle set (periodic or with free
-surfaces, B the bounded inverse).  The argument: examples/time-step-limit/README.md.
-"""
+"""The stability limit of the time step from the energy of the linearised elastic scheme (numpy only):
+M u'' = -K u, K = G^T diag(V_i C) G; kick-drift-kick is bounded exactly when omega_max dt < 2
+(examples/time-step-limit/README.md)."""
 
 from __future__ import annotations
 
@@ -151,9 +143,8 @@ def largest_correction(x: np.ndarray, box: np.ndarray | None, vol: np.ndarray, h
 def operator_max_frequency(x: np.ndarray, box: np.ndarray | None, mass: np.ndarray,
                            rho: np.ndarray, h: float, bulk: float, shear: float,
                            bmax: float | None = 2.0) -> float:
-    """omega_max = sqrt(lambda_max(M^-1 K)) of the linearised corrected scheme for the
-    particle set x (N x dim): periodic in the box of edge lengths box (minimum image),
-    or free (box None: the surfaces are free)."""
+    """omega_max = sqrt(lambda_max(M^-1 K)) for the particles x (N x dim), periodic in box (minimum image)
+    or with free surfaces (box None)."""
     x = np.asarray(x, dtype=float)
     n, dim = x.shape
     vol = np.asarray(mass, dtype=float) / np.asarray(rho, dtype=float)

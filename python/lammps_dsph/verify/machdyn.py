@@ -1,10 +1,5 @@
-"""LAMMPS's own MACHDYN pair_style smd/ulsph as a peer in the report, on the same
-problems at matched resolution: examples/bars/in.bars-ulsph and
-examples/separating-blocks/in.separating-blocks-ulsph take the same ``-var`` options,
-geometry, materials, spacing, kernel support and time step as their sph/solid
-counterparts, with compute ``solid`` = smd/ulsph/stress (xx, yy, zz, xy, xz, yz, von
-Mises).  MACHDYN prints its banner with C printf: these runs silence stdout.
-"""
+"""LAMMPS's MACHDYN smd/ulsph as the report's peer on the bars and separating blocks (decks *-ulsph with
+the same options; compute ``solid`` = smd/ulsph/stress); MACHDYN's printf banner is silenced."""
 
 from __future__ import annotations
 

@@ -1,8 +1,4 @@
-"""Elastic constants used by the verification decks, and their exact wave answers.
-
-Independent of the solver: these are the textbook 1D-strain relations
-(impedance Z = rho c_L, c_L^2 = (K + 4G/3)/rho).
-"""
+"""Elastic constants of the verification decks and their exact 1D-strain wave answers (Z = rho c_L)."""
 
 from __future__ import annotations
 
@@ -55,9 +51,8 @@ def impact_interface(striker: Elastic, target: Elastic, v: float) -> tuple[float
 
 
 def compression_stress(m: Elastic, rho: float) -> float:
-    """sigma_xx (tension positive) of the deck's model in 1D strain at density rho: the
-    linear EOS p = c_bulk^2 (rho - rho0) and the hypoelastic deviator, which in 1D strain
-    integrates to S_xx = -(4/3) G ln(rho/rho0) along any path."""
+    """sigma_xx (tension > 0) of the deck's model in 1D strain at density rho: linear EOS and the
+    hypoelastic deviator S_xx = -(4/3) G ln(rho/rho0)."""
     return -m.c_bulk ** 2 * (rho - m.rho) - 4.0 / 3.0 * m.G * math.log(rho / m.rho)
 
 
@@ -76,9 +71,7 @@ def shock_velocity_jump(m: Elastic, sigma: float) -> float:
 
 
 def finite_strain_interface(striker: Elastic, target: Elastic, v: float) -> tuple[float, float]:
-    """The exact interface velocity and compressive stress (> 0) of the elastic bar impact
-    of the deck's own model (two compressive shocks, no linearisation): the stress at
-    which the two velocity jumps add up to the impact speed."""
+    """Exact interface velocity and compressive stress of the deck's model (two shocks, no linearisation)."""
     lo, hi = 0.0, 10.0 * striker.impedance * v
     for _ in range(200):
         mid = 0.5 * (lo + hi)
@@ -138,9 +131,8 @@ SHOCK = {"steel": STEEL_4340, "aluminium": AL_6061}
 
 
 def hugoniot_interface(striker: ShockSolid, target: ShockSolid, v: float) -> tuple[float, float]:
-    """1D impact of two shock-Hugoniot materials (U_s = c0 + s u_p): the interface
-    particle velocity u and pressure p with rho1 (c1 + s1 (v-u)) (v-u) = rho2 (c2 + s2 u) u,
-    solved by bisection (strength neglected)."""
+    """Interface velocity and pressure of a 1D impact of two Hugoniot materials (U_s = c0 + s u_p),
+    by bisection (strength neglected)."""
     def mismatch(u: float) -> float:
         du = v - u
         return striker.rho0 * (striker.c0 + striker.s * du) * du - target.rho0 * (target.c0 + target.s * u) * u

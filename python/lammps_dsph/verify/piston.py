@@ -1,17 +1,7 @@
-"""Exact answer of the elastic-perfectly-plastic piston in 1D strain.
-
-A piston at constant speed u_p drives into a slab at rest (rho0, no stress) of the
-model of ``pair_style sph/solid`` with ``eos linear c0 strength plastic G Y``:
-p = c0^2 (rho - rho0), hypoelastic deviator with radial return.  In 1D strain the
-normal stress is a function of rho alone, P(rho) = c0^2 (rho - rho0) + min((4/3) G
-ln(rho/rho0), 2Y/3), so mass and momentum form a closed p-system; P(1/rho) is convex on
-each branch with a kink at the Hugoniot elastic limit rho_e = rho0 exp(Y/(2G)).  A
-piston past the kink makes an elastic precursor shock to the HEL and a slower plastic
-shock behind it, each given by its Rankine-Hugoniot jumps (no linearisation); below
-the HEL, or when the plastic shock is overdriven, one shock (by bisection).  The
-derivation, the jump formulas and the linear-acoustic comparison (``acoustic``) are in
-examples/piston/README.md; ``python -m lammps_dsph piston --exact`` prints the numbers.
-"""
+"""Exact answer of the elastic-perfectly-plastic piston in 1D strain (the model of pair_style
+sph/solid with ``eos linear c0 strength plastic G Y``): an elastic precursor shock to the HEL and a
+plastic shock behind it, each from its Rankine-Hugoniot jumps (no linearisation); one shock below the
+HEL or when overdriven.  The derivation: examples/piston/README.md."""
 
 from __future__ import annotations
 
@@ -20,10 +10,6 @@ from dataclasses import asdict, dataclass
 from typing import Callable
 
 import numpy as np
-
-__all__ = ["COPPER", "U_PISTON", "Acoustic", "Material", "PistonSolution", "Shock", "State", "acoustic",
-           "front_positions", "hel_state", "normal_stress", "profiles", "rh_residuals", "shock_between", "solve",
-           "state_at"]
 
 
 @dataclass(frozen=True)
@@ -77,12 +63,7 @@ class Shock:
 
 @dataclass(frozen=True)
 class PistonSolution:
-    """The piston's answer: the state behind each shock and the shocks.
-
-    ``hel`` is the precursor state (None if the piston is below the HEL or the
-    plastic shock is overdriven, i.e. a single shock); ``plastic`` is the state at
-    the piston; ``elastic_shock`` runs into the material at rest, ``plastic_shock``
-    behind it (one of them is None for a single shock)."""
+    """The states behind the shocks and the shocks (``hel`` and one shock None for a single shock)."""
 
     material: Material
     u_piston: float
@@ -93,11 +74,7 @@ class PistonSolution:
     plastic_shock: Shock | None
 
     def summary(self) -> dict[str, object]:
-        return {"material": asdict(self.material), "u_piston": self.u_piston,
-                "ahead": asdict(self.ahead), "hel": None if self.hel is None else asdict(self.hel),
-                "plastic": asdict(self.plastic),
-                "elastic_shock": None if self.elastic_shock is None else asdict(self.elastic_shock),
-                "plastic_shock": None if self.plastic_shock is None else asdict(self.plastic_shock)}
+        return asdict(self)
 
 
 def deviator(mat: Material, rho: float) -> float:
@@ -120,26 +97,13 @@ def normal_stress(mat: Material, rho: float) -> float:
 
 
 def shock_between(mat: Material, a: State, b: State) -> Shock:
-    """Mass flux and speeds of the shock from a (ahead, on the right) to b (behind),
-    from the mass and momentum jumps; b must be more compressed than a."""
+    """The shock from a (ahead) to b (behind, more compressed), from the mass and momentum jumps."""
     dP = a.sigma_xx - b.sigma_xx  # P_b - P_a > 0
     dtau = 1.0 / a.rho - 1.0 / b.rho
     if not (dtau > 0.0 and dP > 0.0):
         raise ValueError("the state behind must be more compressed than the state ahead")
     m = math.sqrt(dP / dtau)
     return Shock(m=m, D=a.u + m / a.rho, W=m / mat.rho0)
-
-
-def rh_residuals(a: State, b: State, shock: Shock) -> tuple[float, float]:
-    """Relative residuals of the mass and momentum jumps of a shock (0 if exact).
-
-    mass: rho_a (D - u_a) - rho_b (D - u_b); momentum: (P_b - P_a) - m (u_b - u_a),
-    both divided by their first term."""
-    mass_a = a.rho * (shock.D - a.u)
-    mass_b = b.rho * (shock.D - b.u)
-    mom_l = (-b.sigma_xx) - (-a.sigma_xx)
-    mom_r = mass_a * (b.u - a.u)
-    return (mass_a - mass_b) / mass_a, (mom_l - mom_r) / mom_l
 
 
 def hel_state(mat: Material) -> tuple[State, Shock]:
@@ -165,8 +129,7 @@ def _bisect(f: Callable[[float], float], lo: float, hi: float, rtol: float = 1e-
 
 
 def _single_shock(mat: Material, u_p: float, rho_lo: float, rho_hi: float) -> State:
-    """The state at velocity u_p reached from rest by one shock, rho in (rho_lo, rho_hi]
-    (the bisection never evaluates rho_lo itself)."""
+    """The state at velocity u_p reached from rest by one shock, rho in (rho_lo, rho_hi]."""
     def du(rho: float) -> float:
         return math.sqrt(normal_stress(mat, rho) * (1.0 / mat.rho0 - 1.0 / rho)) - u_p
     while du(rho_hi) < 0.0:
@@ -218,10 +181,7 @@ def acoustic(mat: Material = COPPER, u_p: float = U_PISTON) -> Acoustic:
 
 
 def front_positions(sol: PistonSolution, t: float, lagrangian: bool = False) -> dict[str, float]:
-    """Positions at time t of the piston face, the plastic and the elastic shock.
-
-    Eulerian x is measured from the piston face at t = 0; Lagrangian X is the
-    initial position of the material point (the piston face is then at X = 0)."""
+    """Positions at time t of the piston face and the shocks (Eulerian from the face at t = 0, or Lagrangian)."""
     out = {"piston": 0.0 if lagrangian else sol.u_piston * t}
     for name, shock in (("plastic", sol.plastic_shock), ("elastic", sol.elastic_shock)):
         if shock is not None:
@@ -231,10 +191,7 @@ def front_positions(sol: PistonSolution, t: float, lagrangian: bool = False) -> 
 
 def profiles(sol: PistonSolution, x: np.ndarray, t: float,
              lagrangian: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """Exact sigma_xx(x, t) and u(x, t); NaN behind the piston face (x < u_p t).
-
-    The answer is self-similar: piecewise constant in x/t with jumps at the
-    shock positions of :func:`front_positions`."""
+    """Exact sigma_xx(x, t) and u(x, t), piecewise constant; NaN behind the piston face."""
     x = np.asarray(x, dtype=float)
     fronts = front_positions(sol, t, lagrangian)
     sigma = np.full(x.shape, sol.ahead.sigma_xx)

@@ -1,12 +1,5 @@
-"""The elastic-plastic piston (examples/piston) measured against its exact answer
-(lammps_dsph.verify.piston): a resolution series, a time-step series and variants of
-examples/piston/in.piston; from the per-column profile of the target at the final time,
-the plateau stresses (HEL and plastic) and velocities (means over the central half of
-each exact plateau), both front positions (where sigma_xx crosses the midpoint between
-the plateaus on either side) against the exact D t, and the wall time of each run.
-
-    python -m lammps_dsph piston [--quick] [--exact] [--out examples/piston]
-"""
+"""The elastic-plastic piston (examples/piston) against its exact answer (verify.piston): resolution and
+time-step series and variants; plateau stresses and velocities, front positions and widths of the final profile."""
 
 from __future__ import annotations
 
@@ -117,10 +110,8 @@ class Metrics:
 
 
 def flattest(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
-    """The value at the column of smallest |d values/dx| (3-column running mean) in lo < x < hi.
-
-    Where the fronts are so wide that no column between them is free of both, this
-    picks the top of the precursor rather than a window mean that leans on the tails."""
+    """The value where the 3-column running mean is flattest in lo < x < hi (the top of the precursor
+    when no column is free of both fronts)."""
     order = np.argsort(x)
     x, values = x[order], values[order]
     if x.size < 5:
@@ -136,10 +127,8 @@ def flattest(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
 
 
 def measure(profile: Profile, t: float, sol: PistonSolution) -> Metrics:
-    """Plateaus over the central half of each exact plateau, fronts at the midpoints.
-
-    Front widths: the distance between the crossings of 25 % and 75 % of the jump
-    (between the measured plateaus on either side)."""
+    """Plateaus over the central half of each exact plateau, fronts at the midpoints, widths between 25 % and
+    75 % of the jump."""
     if sol.hel is None or sol.elastic_shock is None or sol.plastic_shock is None:
         raise ValueError("the measurement needs the two-wave answer")
     f = front_positions(sol, t)
@@ -240,11 +229,8 @@ def run_piston(n: int, scheme: str = "dsph", cfl: float = 0.3, join: str = "cont
 
 
 def plan(quick: bool) -> dict[str, list[dict[str, object]]]:
-    """The runs of the check: a resolution series, a time-step series and variants.
-
-    Variants: standard SPH estimates; the corrected kernel gradient in the momentum
-    equation (momentum_correction yes); flyer and target as two bodies meeting through
-    the contact interface; h = 1.5 dx; a lower artificial viscosity."""
+    """The resolution and time-step series and (full) the variants: SPH, momentum_correction, two bodies,
+    h = 1.5 dx, a lower viscosity."""
     if quick:
         return {"resolution": [{"n": n} for n in (100, 200)],
                 "timestep": [{"n": 100, "cfl": c} for c in (0.3, 0.15)],

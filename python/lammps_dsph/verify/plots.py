@@ -19,9 +19,7 @@ def pyplot() -> ModuleType:
 
 def decorate(ax: Any, xlabel: str = "", ylabel: str = "", title: str = "", legend: float = 0.0,
          grid: str = "major", fontsize: float | None = None) -> None:
-    """Label an axes: its x and y labels, a title (at ``fontsize``, else matplotlib's),
-    a legend of font size ``legend`` (0: none; only if something is labelled) and a
-    grid of the ticks ``grid`` ('' for none)."""
+    """Label an axes (title at ``fontsize``); a legend of font size ``legend`` (0: none) and a grid ('' for none)."""
     if xlabel:
         ax.set_xlabel(xlabel)
     if ylabel:

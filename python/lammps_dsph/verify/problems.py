@@ -1,15 +1,6 @@
-"""The verification problems of the report, each run over a series of resolutions and
-measured against an answer that does not come from the code: the function tests of
-Yan, Xu & Zhang (2013) and their 2D/3D analogues; identical and bimaterial elastic bars
-(exact 1D-strain answers); separating blocks (exact answer: no stress); the Liu & Liu
-(2003) and Sod (1978) shock tubes against the exact Riemann solution (Toro 2009,
-lammps_dsph.verify.riemann).  LAMMPS's own MACHDYN ``smd/ulsph`` runs the bars and the
-separating blocks side by side (lammps_dsph.verify.machdyn).
-
-Every run goes through lammps_dsph.runs; a run that fails is a FAILED row (its error
-line is the note), never an exception.  Row times are ``Run.time`` (LAMMPS loop time;
-the function tests: the whole evaluation), the median of 3 runs below 0.5 s.
-"""
+"""The report's problems over series of resolutions against answers that do not come from the code: the
+function tests, elastic bars, separating blocks and the Liu & Liu and Sod shock tubes, with MACHDYN's smd/ulsph
+beside them; a failed run is a FAILED row."""
 
 from __future__ import annotations
 
@@ -48,9 +39,7 @@ def label(scheme: str) -> str:
 
 
 def exact_striker_mean_velocity(t_over_T: np.ndarray, v: float) -> np.ndarray:
-    """Identical elastic bars in 1D strain, T = 2L/c: the striker's mean velocity is
-    v (1 - t/T) while in contact (compression front, then release from its free end,
-    each sweeping the bar at c), and 0 after the contact time."""
+    """Identical bars, T = 2L/c: the striker's mean velocity is v (1 - t/T) in contact, 0 after."""
     t = np.asarray(t_over_T)
     return np.where(t < 1.0, v * (1.0 - t), 0.0)
 
@@ -242,10 +231,8 @@ FT_SWEEP = (np.array([-0.5, -0.25, 0.0, 0.25, 0.45]), np.array([-0.5, -0.25, 0.0
 
 
 def function_test_problems(root: str, ks_1d: Sequence[int], ks_nd: Sequence[int], progress: Progress) -> list[Row]:
-    """Value and gradient errors of SPH, CSPM, DSPH (compute sph/interp): the paper's 1D
-    set-up refined by k (largest error at the interface particle over a 5 x 5 sweep of
-    the two displaced particles) and the jittered 2D/3D analogues with a curved
-    interface refined by k (largest relative error over all particles)."""
+    """Value and gradient errors of SPH, CSPM and DSPH: the paper's 1D set-up over a 5 x 5 sweep and the
+    jittered 2D/3D analogues with a curved interface, refined by k."""
     folder = os.path.join(root, "examples", "function-tests")
     rows: list[Row] = []
     for k in ks_1d:
@@ -316,10 +303,8 @@ def shock_errors(d: Frame, left: State, right: State, t: float) -> dict[str, flo
 
 def shock_problem(deck: str, scales: Sequence[int], progress: Progress, tube: Tube = LIU,
                   frames: int = 10) -> list[Row]:
-    """Shock tube at t = 0.2 against the exact Riemann solution (riemann.py, Toro 2009):
-    L1 errors of rho, u, p over |x| < 0.5 (and of rho within 0.05 of the contact).  The
-    finest run of each scheme also dumps ``frames`` frames, whose L1 rho error against
-    the exact solution at the frame's time is the error history against simulated time."""
+    """L1 errors of rho, u, p (|x| < 0.5) and of rho near the contact at t = 0.2 against the exact Riemann
+    solution; the finest run of each scheme dumps ``frames`` frames for the error history."""
     left, right = State(*tube.left), State(*tube.right)
     rows = []
     for scheme in SHOCK_SCHEMES:

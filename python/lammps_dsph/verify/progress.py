@@ -1,11 +1,5 @@
-"""The progress line of the long jobs (report, stability, taylor, bench), one format:
-
-    [report 12/233] bars (steel) SPH n=25 (43 s, about 120 s left)
-
-A job plans its steps with an expected cost each (estimated seconds); the time left is
-the remaining planned cost at the rate measured so far.  Sections of a job (the report's
-stability and Taylor sections) plan their steps into the same Progress.
-"""
+"""The progress line of the long jobs: ``[report 12/233] bars (steel) SPH n=25 (43 s, about 120 s left)``;
+the time left is the remaining planned cost at the rate measured so far."""
 
 from __future__ import annotations
 

@@ -1,7 +1,5 @@
-"""Names of the examples' reference logs, as LAMMPS's own examples name theirs:
-log.DATE.NAME.g++.N — DATE the LAMMPS version of the run (e.g. 22Jul25 for
-"LAMMPS (22 Jul 2025 - Update 4)"), NAME the example or variant, g++ the compiler
-of the machine makefile, N the number of MPI processes."""
+"""Reference logs named as LAMMPS's examples name theirs: log.DATE.NAME.g++.N (DATE of the LAMMPS version,
+e.g. 22Jul25; N the number of MPI processes)."""
 
 from __future__ import annotations
 
@@ -19,10 +17,8 @@ _TASKS = re.compile(r"with (\d+) MPI tasks")
 
 
 def reference_log(text: str, keep_rows: int | None = None, timing: bool = True) -> str:
-    """A LAMMPS log for examples/*/reference: thermo blocks longer than 2 keep_rows cut to
-    their first and last keep_rows rows (None: all rows), and without the timing
-    breakdown of each run (the MPI task timing table to the neighbour counts) if not
-    ``timing``."""
+    """A log for examples/*/reference: thermo blocks cut to their first and last keep_rows rows (None: all),
+    without the timing breakdown unless ``timing``."""
     out: list[str] = []
     block: list[str] = []
 
@@ -96,9 +92,7 @@ def rename(paths: Iterable[str], git: bool = True) -> None:
 
 
 def make_reference(deck: str, name: str, variables: dict[str, str], keep_rows: int = 5) -> str:
-    """Run deck (in its folder, output into a temporary folder) and write its log, thermo
-    blocks cut to keep_rows rows at each end, as DECK_DIR/reference/log.DATE.NAME.g++.N.
-    Returns the path; raises RuntimeError if the run stopped."""
+    """Run deck and write its log as DECK_DIR/reference/log.DATE.NAME.g++.N; RuntimeError if it stopped."""
     from ..runs import run_deck
     with tempfile.TemporaryDirectory(prefix="dsph-ref-") as out:
         run = run_deck(deck, variables, out_dir=out, require=())

@@ -1,15 +1,6 @@
-"""Error against run time: the verification report (``make report``,
-``python -m lammps_dsph report [--quick] [--dt-series]``).
-
-For each verification problem (lammps_dsph.verify.problems) and scheme, a series of
-resolutions is run; each run's error is measured against an answer that does not come
-from the code, together with its run time (work-precision) and, where the exact answer
-is known in time, the error history against simulated time (lammps_dsph.verify.workprecision).
-Then the sections of lammps_dsph.verify.stability and lammps_dsph.verify.taylor (with ``--dt-series``
-the Taylor bar's time-step series).  Writes report/index.md, results.json and PNG
-figures.  A run that fails is a FAILED row of its table; a section that fails is a
-FAILED section; neither stops the report.
-"""
+"""The verification report (``make report``): error against run time of each problem and scheme over a
+series of resolutions, then the piston, failure, stability and Taylor sections; report/index.md, results.json and
+figures.  A failed run is a FAILED row, a failed section a FAILED section."""
 
 from __future__ import annotations
 
@@ -302,10 +293,8 @@ REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
 
 
 def refresh(root: str, group: str, folder: str | None = None, progress: Progress | None = None) -> str:
-    """Run one group of problems again (``REFRESH_GROUPS``, full profile) and rewrite the
-    report in ``folder`` with them, keeping the other problems' rows (results.json) and
-    the other sections (index.md) as they are: for a change of one problem's deck, exact
-    answer or scheme."""
+    """Run one group of ``REFRESH_GROUPS`` again (full profile) and rewrite the report in ``folder``, keeping
+    the other rows (results.json) and sections (index.md)."""
     if group not in REFRESH_GROUPS:
         raise ValueError(f"report refresh: unknown group {group!r}; expected one of {sorted(REFRESH_GROUPS)}")
     from . import failure_report

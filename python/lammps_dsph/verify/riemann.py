@@ -1,15 +1,6 @@
-"""Exact Riemann solver for the 1D Euler equations of an ideal (gamma-law) gas.
-
-The solution of the Riemann problem with piecewise constant data ``left`` (x < x0)
-and ``right`` (x > x0) is a left wave (shock or rarefaction), a contact moving at
-``u_star`` and a right wave.  ``p_star`` is the root of Toro's pressure function
-f(p) = f_L(p) + f_R(p) + (u_R - u_L), solved by Newton-Raphson from the
-two-rarefaction guess; the solution is sampled on S = (x - x0)/t (Rankine-Hugoniot
-densities behind shocks, isentropic ones behind rarefactions, the self-similar fan).
-
-Reference: E. F. Toro, *Riemann Solvers and Numerical Methods for Fluid Dynamics*,
-3rd ed., Springer, 2009, Sections 4.2-4.5 (the equation numbers below are Toro's).
-"""
+"""Exact Riemann solver for the 1D Euler equations of an ideal gas (Toro, *Riemann Solvers and Numerical
+Methods for Fluid Dynamics*, 3rd ed., 2009, Sections 4.2-4.5; equation numbers are Toro's): p_star by
+Newton-Raphson from the two-rarefaction guess, sampled on S = (x - x0)/t."""
 
 from __future__ import annotations
 
@@ -75,13 +66,8 @@ def _check_vacuum(left: State, right: State, gamma: float) -> None:
 
 
 def star_state(left: State, right: State, gamma: float, tol: float = 1e-12) -> tuple[float, float]:
-    """Star-region pressure and velocity ``(p_star, u_star)``.
-
-    Newton-Raphson iteration on Toro's pressure function starting from the
-    two-rarefaction approximation (Toro, Section 4.3); converged when the
-    relative pressure change ``2|p_k+1 - p_k| / (p_k+1 + p_k)`` is below ``tol``.
-    Raises ValueError when the data generate vacuum.
-    """
+    """``(p_star, u_star)`` by Newton-Raphson on Toro's pressure function (Section 4.3), to a relative
+    change below ``tol``; ValueError when the data generate vacuum."""
     _check_state(left, "left")
     _check_state(right, "right")
     _check_gamma(gamma)
@@ -146,12 +132,8 @@ def _fan_speeds(s: State, p_star: float, u_star: float, gamma: float, sign: floa
 
 def wave_positions(left: State, right: State, gamma: float, t: float,
                    x0: float = 0.0) -> dict[str, float | None]:
-    """Wave locations at time ``t`` and the star-region state.
-
-    Keys: ``contact``, ``left_head``/``left_tail`` (None for a left shock),
-    ``left_shock`` (None for a left rarefaction), the same three for the right,
-    and ``rho_star_left``, ``rho_star_right``, ``p_star``, ``u_star``.
-    """
+    """Wave locations at time ``t`` (contact, heads/tails of fans, shocks; None where absent) and the
+    star-region state."""
     if not (math.isfinite(t) and t >= 0.0):
         raise ValueError(f"t must be >= 0, got {t}")
     p_star, u_star = star_state(left, right, gamma)
@@ -177,12 +159,7 @@ def wave_positions(left: State, right: State, gamma: float, t: float,
 
 def _sample_side(s: State, p_star: float, u_star: float, gamma: float, speed: np.ndarray,
                  sign: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Solution on one side of the contact at similarity speeds ``speed``.
-
-    ``sign`` = -1 for the left wave, +1 for the right wave.  Points outside the
-    wave get the initial state, points between the wave and the contact the
-    star state, points inside a fan the self-similar rarefaction solution.
-    """
+    """One side of the contact (sign -1 left, +1 right) at similarity speeds ``speed``."""
     n = speed.shape
     rho = np.empty(n)
     u = np.empty(n)
@@ -216,13 +193,8 @@ def _sample_side(s: State, p_star: float, u_star: float, gamma: float, speed: np
 
 def sample(left: State, right: State, gamma: float, x: np.ndarray | float, t: float,
            x0: float = 0.0) -> dict[str, np.ndarray]:
-    """Exact solution at positions ``x`` and time ``t > 0`` (diaphragm at ``x0``).
-
-    Returns arrays ``rho``, ``u``, ``p`` and ``e`` = p / ((gamma - 1) rho), the
-    specific internal energy, with the shape of ``x``.  A point exactly on a
-    discontinuity gets the value of the outer (initial-data) side for the
-    non-linear waves and the left star state at the contact.
-    """
+    """Exact ``rho``, ``u``, ``p`` and ``e`` at positions ``x``, time ``t > 0`` (diaphragm at ``x0``); on a
+    discontinuity the outer side for the waves and the left star state at the contact."""
     if not (math.isfinite(t) and t > 0.0):
         raise ValueError(f"t must be > 0, got {t}")
     p_star, u_star = star_state(left, right, gamma)

@@ -1,6 +1,5 @@
-"""The shock-tube example (examples/shock-tube): the Liu & Liu and Sod tubes at t = 0.2
-against the exact Riemann solution, for the default and SPH summation, with a resolution
-series; writes results.json, profiles.png and the reference log of the default run."""
+"""The shock-tube example: the Liu & Liu and Sod tubes at t = 0.2 against the exact Riemann solution,
+default and SPH summation, a resolution series; results.json, profiles.png, the default's reference log."""
 
 from __future__ import annotations
 

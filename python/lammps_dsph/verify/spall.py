@@ -1,10 +1,5 @@
-"""Symmetric plate impact with a spall limit (examples/spall) against the acoustic
-answer (1D strain, linear acoustics): the flat flyer's first failure at t = 3 d/c_L and
-x = d, and the ramp flyer's spall strength from the free-surface pull-back,
-sigma_s = rho0 c_L du / 2 (the derivation: examples/spall/README.md).
-
-    python -m lammps_dsph spall [--out examples/spall]
-"""
+"""Symmetric plate impact with a spall limit (examples/spall) against linear acoustics: the flat flyer's first
+failure at t = 3 d/c_L, x = d; the ramp flyer's pull-back strength rho0 c_L du / 2."""
 
 from __future__ import annotations
 

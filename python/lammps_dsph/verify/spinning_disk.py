@@ -1,14 +1,5 @@
-"""A free spinning elastic disk (examples/spinning-disk): the energy and angular momentum
-of the forces against their exact conservation, for the default scheme and the
-variants that show which term conserves what, with a resolution series and a
-time-step series of the default.
-
-No viscosity and no external force, so the exact answer keeps the total energy and the
-angular momentum; what a run measures is their relative drift: the largest |(E -
-E0)/E0| and |(L - L0)/L0| over the run, and the final ones.
-
-    python -m lammps_dsph spinning-disk [--out examples/spinning-disk] [--quick]
-"""
+"""A free spinning elastic disk (examples/spinning-disk): the drift of energy and angular momentum (exact:
+conserved) per scheme, with resolution and time-step series of the default."""
 
 from __future__ import annotations
 

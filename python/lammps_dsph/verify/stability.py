@@ -1,18 +1,5 @@
-"""Numerical stability on stiff and extreme cases: the stability table.
-
-Every case is a deck under ``examples/<case>/in.<case>`` that writes, into
-``-var out DIR``, ``history.txt`` (fix ave/time: step, dt, energy error of compute
-sph/solid/conservation, min rho/rho0, number of atoms on the correction-matrix
-fallback, K, U, then case columns), ``final.dump`` and, for some cases,
-``frames.dump``.  This module runs each case x variant x scheme (the cases:
-lammps_dsph.verify.stability_cases, one run at a time) and tabulates; the figures are
-in lammps_dsph.verify.stability_plots.  A run that stops with an ERROR (or times out)
-is a row of the table, not an exception.
-
-    python -m lammps_dsph stability [--quick] [--out DIR]      # DIR/stability.md
-    python -m lammps_dsph stability --examples                 # full profile; writes
-        examples/<case>/results.json, the figures and reference/log.*.ref
-"""
+"""The stability table: every case (examples/<case>, stability_cases) x variant x scheme, one run at a
+time, tabulated (figures: stability_plots); a stopped run is a row.  ``--examples`` writes the example folders."""
 
 from __future__ import annotations
 
@@ -269,10 +256,8 @@ PLATE_CONVERGENCE_DX = (0.004, 0.002, 0.001)
 
 def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGENCE_DX,
                       tend: str = "0.36", names: Sequence[str] = ("sph_contact", "dsph")) -> dict[str, object]:
-    """The plate's period against plate theory at several spacings, for each scheme with the
-    artificial stress of Gray et al. (the variants that complete): written into
-    examples/oscillating-plate/results.json as "period_convergence", keyed by scheme
-    name (the series of other schemes already there are kept)."""
+    """The plate's period against plate theory at several spacings, per scheme with artificial stress, into
+    examples/oscillating-plate/results.json ("period_convergence"; other schemes' series are kept)."""
     case = CASES["oscillating-plate"]
     path = example_dir(case.name) / "results.json"
     data = json.loads(path.read_text())

@@ -73,9 +73,8 @@ STRONG_ASTRESS = 1.0
 
 
 def _astress_variants(case: str, dx: float, tend: str) -> list[Variant]:
-    """The case without and with artificial stress (epsilon 0.3, n 4, dp = dx); for the
-    default scheme also with the hourglass viscosity (pair_style keyword hourglass), and
-    with it and the artificial stress of epsilon STRONG_ASTRESS."""
+    """Without and with artificial stress (0.3, 4, dx); for the default also with the hourglass term, and with
+    it and artificial stress STRONG_ASTRESS."""
     common = {"dx": str(dx), "tend": tend, "every": "1"}
     labels = {"no artificial stress": {"astress": ""},
               "artificial stress": {"astress": f"artificial_stress 0.3 4 {dx}"}}

@@ -1,6 +1,4 @@
-"""The measures of the stability table (lammps_dsph.verify.stability): the table's
-schemes, each run's common row (status, energy drift, density, fallbacks, dt range) and
-the physics the cases measure (plate period, particle spacing, ring closure)."""
+"""The measures of the stability table: each run's common row and the cases' physics."""
 
 from __future__ import annotations
 
@@ -31,9 +29,8 @@ def title(run: Run) -> str:
 
 def plate_period_theory(length: float = 0.2, thickness: float = 0.02, rho: float = 1000.0,
                         young: float = 2.0e6, poisson: float = 0.3975, kl: float = 1.875) -> float:
-    """First-mode period of a clamped-free plate (Euler-Bernoulli, plate modulus
-    E/(1-nu^2)): omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)), k L = 1.875
-    (Gray, Monaghan & Swift 2001, Section 6.1: 0.254 s for their plate)."""
+    """First-mode period of a clamped-free plate (Euler-Bernoulli, E/(1-nu^2), k L = 1.875; Gray, Monaghan
+    & Swift 2001, Section 6.1)."""
     k = kl / length
     omega2 = young * thickness ** 2 * k ** 4 / (12.0 * rho * (1.0 - poisson ** 2))
     return 2.0 * math.pi / math.sqrt(omega2)
@@ -74,9 +71,7 @@ def nearest_neighbour_distances(x: np.ndarray, y: np.ndarray, z: np.ndarray | No
 
 
 def spacing_ratios(frame: Frame, dx: float) -> tuple[float, float]:
-    """(min, max) over particles of the nearest-neighbour distance within the same
-    type, in units of the initial spacing: < 0.5 means clumping (tensile
-    instability), > 1.5 an opening (a particle torn off its body)."""
+    """(min, max) nearest-neighbour distance within a type / dx: < 0.5 clumping, > 1.5 a torn-off particle."""
     lo, hi = np.inf, 0.0
     for t in np.unique(frame["type"]):
         sel = frame["type"] == t
@@ -88,10 +83,8 @@ def spacing_ratios(frame: Frame, dx: float) -> tuple[float, float]:
 
 
 def encloses_its_centre(x: np.ndarray, y: np.ndarray, cell: float) -> bool:
-    """True when the particles of a ring-shaped body still close around their centroid:
-    on a grid of the given cell size, the empty cell of the centroid is not reached
-    from outside through 4-connected empty cells.  A ring cracked through its wall (an
-    opening wider than about a cell) is open, whatever its nearest-neighbour spacing."""
+    """True when a ring's particles still close around their centroid: the centroid's empty cell is not
+    reached from outside through 4-connected empty cells."""
     if len(x) < 3:
         return False
     ix = np.floor((x - x.min()) / cell).astype(int) + 1

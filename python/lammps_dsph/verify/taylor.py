@@ -1,17 +1,5 @@
-"""Taylor bar impact (3D, against experiment): our pair_style sph/solid schemes and
-LAMMPS MACHDYN pair_style smd/tlsph side by side.
-
-A rod (L0 = 25.4 mm, D0 = 7.62 mm) hits a rigid wall; the run stops when the kinetic
-energy is below 1 % of its initial value, then continues 10 us; the final length L_f
-and the impact-face diameter D_f are compared with the experiments of Johnson & Cook
-(1983).  The runs: lammps_dsph.verify.taylor_runs; the figures: taylor_figures.  Besides
-the resolution series, a time-step series runs the same shot at CFL factors 0.3, 0.15
-and 0.075 (lammps_dsph.verify.timestep).
-
-    python -m lammps_dsph taylor [--quick] [--dt-series] [--out DIR]   # DIR/taylor.md
-
-A run that fails is a row of the table (completed False, its error), never an exception.
-"""
+"""Taylor bar impact (3D) against Johnson & Cook (1983): our schemes and MACHDYN smd/tlsph, a resolution
+series and a time-step series (runs: taylor_runs; figures: taylor_figures).  A failed run is a row."""
 
 from __future__ import annotations
 
@@ -31,11 +19,8 @@ from .taylor_runs import CASES, D0_MM, L0_MM, PEER, TaylorRun, _fmt, _pct, label
 
 
 def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
-    """(case, scheme, resolutions) of a profile.  Quick: copper at 190 m/s, n = 6 and 8,
-    DSPH, SPH and smd/tlsph.  Full (about 20 min on an idle 2-core machine): copper at
-    190 m/s with DSPH and SPH at n = 5-12, CSPM at 6-10 and smd/tlsph at 5-10; steel
-    with DSPH at 5-10, SPH and smd/tlsph at 5-8; copper at 146 and 130 m/s with DSPH at
-    5-10 and SPH and smd/tlsph at 6."""
+    """(case, scheme, resolutions) of a profile: quick, copper at 190 m/s, n = 6 and 8; full, copper at 190,
+    146 and 130 m/s and steel, n = 5-12 (about 20 min on 2 cores)."""
     if quick:
         return [("cu-190", s, (6, 8)) for s in ("dsph", "sph", PEER)]
     full: list[tuple[str, str, tuple[int, ...]]] = [("cu-190", "dsph", (5, 6, 8, 10, 12, 16)),
@@ -49,10 +34,8 @@ def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
 
 
 def dt_plan(quick: bool) -> list[tuple[str, str, int]]:
-    """(case, scheme, n) of the time-step series, each at the CFL factors of
-    lammps_dsph.verify.timestep: quick, copper at 190 m/s with DSPH and SPH at n = 6; full, the
-    same at n = 8 and, at the resolution of the targets (n = 12), copper and steel with
-    the default."""
+    """(case, scheme, n) of the time-step series: quick, copper 190 m/s at n = 6; full, n = 8 and the default
+    at n = 12 for copper and steel."""
     if quick:
         return [("cu-190", "dsph", 6), ("cu-190", "sph", 6)]
     return [("cu-190", "dsph", 8), ("cu-190", "sph", 8), ("cu-190", "dsph", 12), ("steel-208", "dsph", 12)]
@@ -124,10 +107,8 @@ def write_results(runs: Sequence[TaylorRun], path: pathlib.Path, quick: bool, el
 
 def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse: bool = False,
                    dt_series: bool = False) -> str:
-    """Run the profile (the caller has planned ``costs(quick, dt_series)``), write the
-    figures, taylor-results.json and the runs' files into outdir, and return the markdown
-    section "## Taylor bar (3D, experiment)".  With reuse, completed runs already in
-    outdir/taylor-runs are not rerun (their wall time is the one measured then)."""
+    """Run the profile, write the figures, taylor-results.json and the runs into outdir, return the section
+    (with reuse, completed runs in outdir/taylor-runs are not rerun)."""
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     start = progress.elapsed()

@@ -89,9 +89,8 @@ def convergence_figure(runs: Sequence[TaylorRun], path: pathlib.Path) -> None:
 
 
 def final_shape_figure(runs: Sequence[TaylorRun], runs_dir: pathlib.Path, path: pathlib.Path) -> bool:
-    """Final particle positions (the x-z section |y| < dx) of the finest completed run of
-    each scheme/peer for copper at 190 m/s, with the measured L_f and D_f; False if there
-    is nothing to plot."""
+    """Final x-z sections of the finest completed run per scheme for copper at 190 m/s with the measured L_f
+    and D_f; False if there is nothing to plot."""
     finest = [rs[-1] for rs in (_series(runs, "cu-190", s) for s in SCHEMES) if rs]
     finest = [r for r in finest if (runs_dir / run_folder(r.case, r.scheme, r.n) / "final.dump").exists()]
     if not finest:

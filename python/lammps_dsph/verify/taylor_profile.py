@@ -1,24 +1,6 @@
-"""Final profiles r(z) of Taylor rods: measured, computed from a dump, and their error.
-
-The measured profiles (examples/taylor-bar/measured-profiles.csv) give the radius r
-at heights z above the impact face.  A computed profile is made from a final dump of
-examples/taylor-bar/in.taylor-bar (rod axis z, anvil at z = 0): the faces at z_min -
-dx/2 and z_max + dx/2 (as the deck's L_f), the rod cut into slices of thickness dz
-(default dx) whose radius is the outer envelope ``max |(x, y) - axis| + dx/2`` (method
-"max", the default and the deck's D_f convention) or ``sqrt(V / (pi dz))`` of the
-particles' volume in the slice (method "area"); the axis is the centroid unless given.
-On lattice rods of the measured copper shape the envelope gives profile errors 0.069 /
-0.038 / 0.033 at dx = 0.95 / 0.48 / 0.25 mm, the area method 0.01-0.03
-(python/tests/test_taylor_profile.py).
-
-The profile error is the area between the curves over the measured area,
-E = int_0^Z |r_c - r_m| dz / int_0^Z r_m dz, Z = max(L_c, L_m), both curves linear
-between their points, the computed one constant to z = 0 and to L_c, r = 0 beyond a
-rod's end (a length error counts as missing or extra area); the radius errors are
-also given at z = 0, 2, 5 and 10 mm.  Lengths in mm; dump positions in m (``scale``).
-
-    python -m lammps_dsph taylor-profile out/final.dump --material copper --dx 0.0009525
-"""
+"""Final profiles r(z) of Taylor rods: measured (examples/taylor-bar/measured-profiles.csv), computed from a
+dump (slices of thickness dz, radius the outer envelope max |(x, y) - axis| + dx/2 or sqrt(V / (pi dz))), and the
+profile error E = int |r_c - r_m| dz / int r_m dz over [0, max(L_c, L_m)].  Lengths in mm, dumps in m."""
 
 from __future__ import annotations
 
@@ -136,9 +118,7 @@ class ProfileError:
 
 def profile_error(computed: Profile, measured: Profile, cells: int = 40000,
                   probes: Sequence[float] = PROBE_HEIGHTS_MM) -> ProfileError:
-    """E = int |r_c - r_m| dz / int r_m dz on [0, max(L_c, L_m)] (see the module text).
-
-    The grid has 'cells' uniform panels plus every profile point and both rod ends."""
+    """E on a grid of 'cells' panels plus every profile point and both rod ends."""
     top = max(computed.length_mm, measured.length_mm)
     nodes = np.concatenate([np.linspace(0.0, top, cells + 1), computed.z_mm, measured.z_mm,
                             [computed.length_mm, measured.length_mm]])

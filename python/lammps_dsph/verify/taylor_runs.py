@@ -1,6 +1,4 @@
-"""The runs of the Taylor bar (lammps_dsph.verify.taylor): the shots, one run of
-examples/taylor-bar/in.taylor-bar (a scheme of the table) or in.taylor-bar-tlsph (the
-peer), its final length, diameter and profile error, and the series of runs."""
+"""The Taylor bar's runs: the shots, one run of in.taylor-bar or in.taylor-bar-tlsph, and series of runs."""
 
 from __future__ import annotations
 
@@ -90,9 +88,7 @@ def _rel(value: float, ref: float | None) -> float:
 
 
 def spacing(n: int) -> float:
-    """Particle spacing (m) for about n particles across the diameter, such that L0/dx is
-    a whole number (the lattice's layers span L0; the deck scales the mass to the rod's):
-    L0 / round(n L0 / D0), D0/dx = n exactly for n a multiple of 3."""
+    """Spacing (m) for about n particles across, with L0/dx whole: L0 / round(n L0 / D0)."""
     return L0_MM * 1e-3 / round(n * L0_MM / D0_MM)
 
 
@@ -182,9 +178,7 @@ def run_folder(case: str, scheme: str, n: int, cfl: float | None = None) -> str:
 
 def series(case: Shot, scheme: str, resolutions: Sequence[int], workdir: pathlib.Path, progress: Progress,
            reuse: bool = False, cfls: Sequence[float | None] = (None,)) -> list[TaylorRun]:
-    """One scheme on one case at several resolutions (n across the diameter) and time-step
-    factors.  With reuse, a completed run saved in its folder (run.json) is taken instead
-    of rerun."""
+    """One scheme on one case over resolutions and time-step factors (with reuse, a saved run.json is taken)."""
     runs = []
     for n in resolutions:
         for cfl in cfls:

@@ -1,13 +1,5 @@
-"""The tensile instability on a periodic lattice (examples/tension-lattice): a square
-lattice of an elastic solid under uniform hydrostatic tension or compression, with one
-small displacement mode, and the growth rate of that mode per scheme and option.
-
-The exact answer: an elastic body whose stress is far below its moduli is stable, so a
-small mode keeps the kinetic energy the perturbation gives it.  A positive growth rate
-is the scheme's own instability (no free surface, contact or geometry is involved).
-
-    python -m lammps_dsph tension-lattice [--out examples/tension-lattice]
-"""
+"""The tensile instability on a periodic lattice in uniform tension (examples/tension-lattice): the growth
+rate of one small mode per scheme and option; exact answer: stable."""
 
 from __future__ import annotations
 

@@ -1,14 +1,6 @@
-"""The stability limit of the time step (examples/time-step-limit): for linear elastic
-particle sets, the largest frequency omega_max of the linearised scheme
-(lammps_dsph.verify.leapfrog_limit, numpy) against the code run at a fixed time step just
-below and just above 2/omega_max; and how the sound-speed criterion of fix
-sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.  With the pair
-style's stress_diffusion the criterion also carries the damped-leapfrog factor of the
-diffusion (doc/fix_sph_solid_dt.rst); there the largest stable multiple of the
-criterion's step is found by bisection (diffusion_margin).
-
-    python -m lammps_dsph time-step-limit [--out examples/time-step-limit]
-"""
+"""The stability limit of the time step (examples/time-step-limit): omega_max of the linearised scheme
+(leapfrog_limit) against runs at fixed dt around 2/omega_max, the sound-speed criterion of fix sph/solid/dt, and
+with stress_diffusion the largest stable multiple of its step (bisection)."""
 
 from __future__ import annotations
 

@@ -1,11 +1,5 @@
-"""The time-step series: a variant run at several time-step factors (``-var cfl X`` of
-the decks: the CFL factor of fix sph/solid/dt, or the fixed dt = cfl dx/c_L of the bar
-decks), and its table beside a resolution series.
-
-For each quantity q, the change against the smallest factor, q(f) - q(f_min), measures
-the time-step error; with factors halving, order = log2 |q(f1) - q(f2)| / |q(f2) - q(f3)|
-is the observed order of that error (where the series is in its asymptotic range).
-"""
+"""Time-step series: a variant at several factors (``-var cfl``) and its table; order = log2 |q(f1) - q(f2)|
+/ |q(f2) - q(f3)| with factors halving."""
 
 from __future__ import annotations
 

@@ -1,16 +1,6 @@
-"""LAMMPS-style YAML regression tests for the SPH-DSPH styles, on the wheel.
-
-A test is two files of the same name: unittest/force-styles/tests/NAME.yaml, in the
-format of LAMMPS's unittest/force-styles (input file, force field, commands around
-them; run in-tree by test_pair_style or test_fix_timestep), and
-unittest/sph-dsph/tests/NAME.yaml, the package's references (per-atom SPH state at
-step 0, `init_*`, and after 4 steps, `run_*`; checked in-tree by test_sph_dsph too).
-The protocol is the LAMMPS testers': `run 0`, then 4 steps, with `fix nve` added when
-fix sph/solid has `motion no`.  ``check(path)`` reruns a test in several ways (newton
-on/off, threads, 1/2/4 MPI ranks, restart, data file, replicate) against the
-references; ``generate(path)`` (``python -m lammps_dsph unittest --generate FILE``)
-writes them, a deliberate act, never part of ``make test``.
-"""
+"""LAMMPS-style YAML regression tests of the styles: unittest/force-styles/tests/NAME.yaml (LAMMPS's
+format) and unittest/sph-dsph/tests/NAME.yaml (the package's references at step 0 and after 4 steps).  ``check``
+reruns a test in several ways (newton, threads, ranks, restart, data, replicate); ``generate`` writes references."""
 
 from __future__ import annotations
 
@@ -335,9 +325,7 @@ def compare(cfg: Config, res: dict[str, dict[str, np.ndarray]], variant: str,
 
 
 def physics_checks(cfg: Config, res: dict[str, dict[str, np.ndarray]]) -> list[str]:
-    """Conservation laws every pair configuration must obey at step 0: zero net force
-    (momentum) and, for the SPH energy form with the energy equation on, zero net power
-    sum_i f_i . v_i + sum_i m_i de_i/dt (total energy)."""
+    """Zero net force at step 0 and, with the energy equation on (physics: energy), zero net power."""
     problems = []
     init = res["init"]
     f = _table(init, "forces")

@@ -83,9 +83,7 @@ def series(rows: Sequence[Row], problem: str, error: str) -> dict[str, list[Row]
 
 
 def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Problem | None = None) -> list[str]:
-    """Work-precision (error against run time, points labelled by resolution) and
-    convergence (error against spacing, fitted slopes) of one error; the error history
-    against simulated time of the finest run of each scheme where there is one."""
+    """Work-precision and convergence figures of one error, and the error history of each scheme's finest run."""
     plt = pyplot()
     names = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
@@ -197,9 +195,7 @@ R = TypeVar("R", bound=Run)
 
 
 def timed(make: Callable[[], R], short: float = SHORT_RUN, repeats: int = REPEATS) -> tuple[R, float, int]:
-    """Run once; if the run completed in less than ``short`` s, repeat it (up to
-    ``repeats`` runs in all) and keep the median time.  Returns the first run, the time
-    and the number of runs."""
+    """Run once, repeated up to ``repeats`` runs if shorter than ``short`` s: the first run, median time, count."""
     run = make()
     times = [run.time]
     while run.completed and times[0] < short and len(times) < repeats:
