@@ -10,7 +10,7 @@ import pytest
 
 from conftest import EXAMPLES
 from lammps_dsph.verify.cases import run_case
-from lammps_dsph.verify.progress import silent
+from lammps_dsph.verify.common import silent
 
 
 def _run(tmp_path, name):

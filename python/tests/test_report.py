@@ -13,8 +13,8 @@ import pytest
 
 from conftest import ROOT
 from lammps_dsph.verify import problems, report
+from lammps_dsph.verify.common import Progress
 from lammps_dsph.verify.machdyn import LABEL as PEER
-from lammps_dsph.verify.progress import Progress
 from lammps_dsph.verify.riemann import State, star_state
 from lammps_dsph.verify.workprecision import Row, slope
 

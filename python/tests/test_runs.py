@@ -13,7 +13,7 @@ from conftest import example
 from lammps_dsph import inprocess, runs, schemes
 from lammps_dsph.session import open_lammps
 from lammps_dsph.verify import timestep, workprecision
-from lammps_dsph.verify.progress import Progress
+from lammps_dsph.verify.common import Progress
 
 BARS = example("bars", "in.bars")
 

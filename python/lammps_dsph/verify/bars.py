@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -15,12 +14,10 @@ from .. import schemes
 from ..inprocess import Session, run_inprocess
 from ..runs import Run
 from ..session import repo_root
+from .common import decorate, pyplot, save, write_json
 from .materials import ELASTIC, finite_strain_interface, impact_interface
-from .plots import decorate, pyplot, save
 
 L_BAR = 0.05  # bar length, m (examples/bars/in.bars)
-
-
 NAN = math.nan
 
 
@@ -61,7 +58,6 @@ class BarResult(BarMeasures):
 
     @property
     def wall_time(self) -> float:
-        """The run's time (runs.Run.time: LAMMPS's loop time)."""
         return self.run.time
 
     @property
@@ -80,7 +76,7 @@ class BarResult(BarMeasures):
 
 
 def _total_energy(session: Session) -> float:
-    """K + sum m e of compute sph/solid/conservation (element 6), at the end of a step."""
+    """K + sum m e of compute sph/solid/conservation (element 6)."""
     from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
 
     return float(session.lmp.extract_compute("bars_energy", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[5])
@@ -115,7 +111,6 @@ def _plateau_error(hist: dict[str, list[float]], exact_stress: float,
 
 
 def contact_time(striker: str) -> float:
-    """T = 2L/c_L of the striker: the contact time of identical bars."""
     return 2.0 * L_BAR / ELASTIC[striker].c_long
 
 
@@ -237,9 +232,7 @@ def run_example(example_dir: str, resolutions: Sequence[int] = (50, 100, 200),
                           f"{r.run.time:5.1f} s" + ("" if r.completed else f"  STOPPED: {r.run.error}"), flush=True)
     data: dict[str, object] = {"resolutions": list(resolutions), "schemes": list(BAR_SCHEMES),
                                "runs": [dict(r.summary(), variant=table.label(r.scheme)) for r in results]}
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), data)
     convergence_figure(results, os.path.join(example_dir, "convergence.png"))
     return data
 
@@ -254,11 +247,10 @@ def convergence_figure(results: Sequence[BarResult], path: str) -> None:
             mine = [r for r in results if r.scheme == scheme and r.target == target]
             y = [r.stress_error if what == "stress" else abs(r.striker_residual) / r.v for r in mine]
             ax.loglog([r.n for r in mine], [max(v, 1e-6) for v in y], "o-", label=table.label(scheme))
-    axes[0].set_title("identical steel bars: interface stress error", fontsize=9)
-    axes[1].set_title("steel onto aluminium: interface stress error", fontsize=9)
-    axes[2].set_title("identical bars: |striker residual| / v (exact 0)", fontsize=9)
-    for ax in axes:
-        decorate(ax, "particles per bar", grid="both")
+    for ax, title in zip(axes, ("identical steel bars: interface stress error",
+                                "steel onto aluminium: interface stress error",
+                                "identical bars: |striker residual| / v (exact 0)")):
+        decorate(ax, "particles per bar", title=title, grid="both", fontsize=9)
     axes[0].set_ylabel("relative error")
     axes[2].legend(fontsize=7)
     save(fig, path, 110)

@@ -14,8 +14,7 @@ from typing import Any
 
 from ..runs import Run, run_deck
 from ..session import repo_root
-from .plots import pyplot, save
-from .progress import Progress
+from .common import Progress, decorate, pyplot, save, write_json
 
 TAIT, ULSPH = "sph/taitwater", "smd/ulsph (linear EOS + elastic)"
 FULL_DSPH = "sph/solid MG + JC, DSPH"
@@ -130,10 +129,14 @@ def interleaved(progress: Progress, configs: Sequence[Config], repeat: int,
     return out
 
 
+def _rate(res: Mapping[str, Any], label: str) -> float | None:
+    value = res.get(label, {}).get("psteps_per_s")
+    return float(value) if value else None
+
+
 def styles_section(progress: Progress, args: argparse.Namespace) -> dict[str, Any]:
     res = interleaved(progress, STYLES, args.repeat, {"N": str(args.N), "steps": str(args.steps)})
-    base_t = res.get(TAIT, {}).get("psteps_per_s")
-    base_u = res.get(ULSPH, {}).get("psteps_per_s")
+    base_t, base_u = _rate(res, TAIT), _rate(res, ULSPH)
     print(f"\n{'style':42s} {'M p-steps/s':>12s} {'/ taitwater':>12s} {'/ ulsph':>10s} {'Pair %':>8s}")
     for label, r in res.items():
         if r.get("failed"):
@@ -145,26 +148,19 @@ def styles_section(progress: Progress, args: argparse.Namespace) -> dict[str, An
         print(f"{label:42s} {r['psteps_per_s'] / 1e6:12.3f} {r['ratio_to_taitwater'] or 0:12.2f} "
               f"{r['ratio_to_ulsph'] or 0:10.2f} {pair:8.1f}")
 
-    def rate(key: str) -> float | None:
-        value = res.get(key, {}).get("psteps_per_s")
-        return float(value) if value else None
-
     ratios = {}
-    one_sph, one_dsph = rate("sph/solid MG + JC, SPH"), rate(FULL_DSPH)
-    two_sph, two_dsph = rate("sph/solid MG + JC, SPH, two bodies"), rate("sph/solid MG + JC, DSPH, two bodies")
-    if one_sph and one_dsph:
-        ratios["dsph_over_sph_cost_one_body"] = one_sph / one_dsph
-    if two_sph and two_dsph:
-        ratios["dsph_over_sph_cost_two_bodies"] = two_sph / two_dsph
+    for key, sph, dsph in (("one_body", "sph/solid MG + JC, SPH", FULL_DSPH),
+                           ("two_bodies", "sph/solid MG + JC, SPH, two bodies", "sph/solid MG + JC, DSPH, two bodies")):
+        a, b = _rate(res, sph), _rate(res, dsph)
+        if a and b:
+            ratios[f"dsph_over_sph_cost_{key}"] = a / b
     print("cost ratios:", {k: round(v, 3) for k, v in ratios.items()})
     return {"runs": res, "cost_ratios": ratios}
 
 
 def threads_section(progress: Progress, args: argparse.Namespace) -> dict[str, Any]:
     res = interleaved(progress, THREADS, args.repeat, {"N": str(args.N), "steps": str(args.steps)})
-    one = res.get("sph/solid/omp, 1 thread", {}).get("psteps_per_s")
-    two = res.get("sph/solid/omp, 2 threads", {}).get("psteps_per_s")
-    half = res.get("sph/solid (half list), 1 thread", {}).get("psteps_per_s")
+    half, one, two = (_rate(res, c.label) for c in THREADS)
     out: dict[str, Any] = {"runs": res}
     if one and two:
         out["speedup_2_threads"] = two / one
@@ -240,13 +236,12 @@ FAILURES = (
 
 
 def failure_section(progress: Progress, args: argparse.Namespace) -> dict[str, Any]:
-    """The cost of the damage bookkeeping: the same block without and with a failure
-    model (nothing fails in it)."""
+    """The cost of the damage bookkeeping: the same block without and with a failure model (nothing fails)."""
     res = interleaved(progress, FAILURES, args.repeat, {"N": str(args.N), "steps": str(args.steps)})
-    base = res.get(FAILURES[0].label, {}).get("psteps_per_s")
+    base = _rate(res, FAILURES[0].label)
     out: dict[str, Any] = {"runs": res, "cost_ratios": {}}
     for c in FAILURES[1:]:
-        r = res.get(c.label, {}).get("psteps_per_s")
+        r = _rate(res, c.label)
         if base and r:
             out["cost_ratios"][c.label] = base / r
             print(f"{c.label}: time / no failure = {base / r:.3f}")
@@ -260,11 +255,10 @@ SECTIONS = {"styles": styles_section, "threads": threads_section, "mpi": mpi_sec
 def costs(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
     """Expected seconds of every run of the sections, in order."""
     out: list[float] = []
+    rounds = {"styles": STYLES, "threads": THREADS, "failure": FAILURES}
     for name in names:
-        if name == "styles":
-            out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in STYLES]
-        elif name == "threads":
-            out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in THREADS]
+        if name in rounds:
+            out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in rounds[name]]
         elif name == "mpi":
             out += [_cost({}, MPI_N, 40) / p for _ in range(args.repeat) for p in (1, 2)]
         elif name == "scaling":
@@ -272,8 +266,6 @@ def costs(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
                     if n ** d <= args.scaling_max for _ in SCALING_STYLES]
         elif name == "balance":
             out += [_cost({}, 60, 400, 2) * 6.5 / p for p in (2, 4) for _ in (0, 1)]
-        elif name == "failure":
-            out += [_cost(c.variables, args.N, args.steps) for _ in range(args.repeat) for c in FAILURES]
     return out
 
 
@@ -290,9 +282,7 @@ def scaling_figure(scaling: Mapping[str, Any], path: str) -> None:
                     scale = 1e-6 if metric == "psteps_per_s" else 1.0
                     ax.plot([p[0] for p in pts], [p[1] * scale for p in pts], marker, label=f"{c.label} {dim}D")
         ax.set_xscale("log")
-        ax.set_xlabel("particles")
-        ax.set_ylabel(ylabel)
-        ax.grid(True, alpha=0.3)
+        decorate(ax, "particles", ylabel)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     save(fig, path, 120)
@@ -323,9 +313,7 @@ def job(args: argparse.Namespace) -> int:
     progress.plan(costs(args, names))
     for name in names:
         results[name] = SECTIONS[name](progress, args)
-        with open(path, "w") as fh:
-            json.dump(results, fh, indent=1)
-            fh.write("\n")
+        write_json(path, results)
     if "scaling" in results:
         scaling_figure(results["scaling"], os.path.join(folder, "scaling.png"))
     return 0

@@ -11,8 +11,8 @@ from numpy.typing import NDArray
 
 from ..dumps import Array, Frame, read_dump
 from ..runs import Run
+from .common import decorate, pyplot, save
 from .materials import AL_6061, SHOCK, STEEL_4340, ShockSolid, hugoniot_interface
-from .plots import decorate, pyplot, save
 
 DX = 0.005
 Runs = dict[str, Run]

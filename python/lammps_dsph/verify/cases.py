@@ -12,25 +12,8 @@ from dataclasses import dataclass, field
 
 from ..runs import run_deck
 from ..session import repo_root
-from .case_figures import (
-    Metrics,
-    Runs,
-    case1_figure,
-    case1_metrics,
-    case2_figure,
-    case2_metrics,
-    case3_figure,
-    case3_metrics,
-    case4_figure,
-    case5_figure,
-    case5_metrics,
-    case6_figure,
-    case6_metrics,
-    case7_figure,
-    case7_metrics,
-)
-from .common import Case, Variant, write_json
-from .progress import Progress
+from . import case_figures as cf
+from .common import Case, Progress, Variant, write_json
 from .reflogs import reference_log_name, slug
 
 HISTORY_COLUMNS = ("step", "v_striker", "v_target", "gap", "A_sxx", "A_exx", "A_p", "A_Y", "A_e", "etotal")
@@ -41,8 +24,8 @@ class PaperCase(Case):
     """A case of the paper: its variants, its figures and its metrics."""
 
     variants: list[Variant] = field(default_factory=list)
-    figure: Callable[[Runs, str], None] = case1_figure
-    metrics: Callable[[Runs], Metrics] = case1_metrics
+    figure: Callable[[cf.Runs, str], None] = cf.case1_figure
+    metrics: Callable[[cf.Runs], cf.Metrics] = cf.case1_metrics
 
 
 SPH = "paper_sph"
@@ -62,49 +45,49 @@ CASES: dict[str, PaperCase] = {c.name: c for c in (
               variants(("SPH", SPH), ("DSPH density (paper)", DSPH_DENSITY_PAPER),
                        ("DSPH (package defaults)", DEFAULTS), ("SPH, 4000 steps", SPH, {"steps": "4000"}),
                        ("DSPH (package defaults), 4000 steps", DEFAULTS, {"steps": "4000"})),
-              case1_figure, case1_metrics),
+              cf.case1_figure, cf.case1_metrics),
     PaperCase("steel-aluminium-300",
               "Case 2: steel onto aluminium at 300 m/s, stress-strain at point A (paper Figs 6-7)",
               variants(("SPH", SPH), ("DSPH density (paper)", DSPH_DENSITY_PAPER),
                        ("DSPH (package defaults)", DEFAULTS)),
-              case2_figure, case2_metrics),
+              cf.case2_figure, cf.case2_metrics),
     PaperCase("steel-steel-20",
               "Case 3: steel onto steel at 20 m/s, no artificial viscosity, SPH vs DSPH strain rate (paper Fig. 9)",
               variants(("SPH", SPH), ("SPH density, DSPH strain (paper)", "paper_dsph_strain"),
                        ("DSPH density and strain (paper)", "paper_dsph"),
                        ("DSPH density, SPH strain, contact", "dsph_sph_strain"),
                        ("DSPH (package defaults)", DEFAULTS)),
-              case3_figure, case3_metrics),
+              cf.case3_figure, cf.case3_metrics),
     PaperCase("cspm-dsph-summation",
               "Case 4: CSPM vs DSPH summation density, set-up of case 1 (paper Fig. 8, eq. 13)",
               variants(("CSPM summation (paper)", "paper_cspm_density"),
                        ("DSPH summation (paper)", DSPH_DENSITY_PAPER),
                        ("CSPM summation, contact", "cspm_density"), ("DSPH summation, contact", DEFAULTS)),
-              case4_figure, case1_metrics),
+              cf.case4_figure, cf.case1_metrics),
     PaperCase("dsph-energy", "Case 5: DSPH energy, set-up of case 2 (paper Figs 10-11)",
               variants(("DSPH density (d)", DSPH_DENSITY_PAPER),
                        ("DSPH density + energy (ed)", "paper_dsph_energy")),
-              case5_figure, case5_metrics),
+              cf.case5_figure, cf.case5_metrics),
     PaperCase("same-material",
               "Case 6: same-material interface (two steel blocks) and no relative velocity (paper Section 4.1)",
               variants(("SPH", SPH), ("DSPH density (paper)", DSPH_DENSITY_PAPER),
                        ("DSPH (package defaults)", DEFAULTS), ("SPH, moving together", SPH, TOGETHER),
                        ("DSPH, moving together", DEFAULTS, TOGETHER)),
-              case6_figure, case6_metrics),
+              cf.case6_figure, cf.case6_metrics),
     PaperCase("composite-beam", "Case 7: bonded composite beam under a couple (paper Section 4.2)",
               variants(("DSPH strain, discontinuous (paper)", "dsph_paper_interface", {"cont": "0"}),
                        ("DSPH strain, declared continuous", "dsph_paper_interface", {"cont": "1"}),
                        ("SPH strain, discontinuous", "dsph_sph_strain_paper_interface", {"cont": "0"}),
                        ("DSPH (package defaults), discontinuous", DEFAULTS, {"cont": "0"}),
                        ("DSPH (package defaults), declared continuous", DEFAULTS, {"cont": "1"})),
-              case7_figure, case7_metrics),
+              cf.case7_figure, cf.case7_metrics),
 )}
 
 
-def run_variants(case: PaperCase, folder: str, progress: Progress) -> Runs:
+def run_variants(case: PaperCase, folder: str, progress: Progress) -> cf.Runs:
     """Every variant of a case, one run at a time, its files in folder/out/<variant>."""
     progress.plan([1.0] * len(case.variants))
-    runs: Runs = {}
+    runs: cf.Runs = {}
     for variant in case.variants:
         label = variant.label
         progress.step(f"{case.name}: {label}")

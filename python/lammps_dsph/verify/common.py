@@ -1,13 +1,16 @@
-"""What the verification jobs share: an example case (its folder and deck), a variant
-of a run (scheme, pair keywords, deck variables) and writing results.json."""
+"""What the verification jobs share: an example case (its folder and deck), a variant of a run (scheme, pair
+keywords, deck variables), writing results.json, figures and the progress line of the long jobs."""
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
-from collections.abc import Mapping
+import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import ModuleType
 from typing import Any
 
 from .. import schemes
@@ -87,3 +90,87 @@ def _default(value: object) -> object:
     if hasattr(value, "item"):
         return value.item()
     return str(value)
+
+
+# ---------------------------------------------------------------- figures (matplotlib, Agg, PNG)
+
+
+def pyplot() -> ModuleType:
+    """matplotlib.pyplot on the Agg backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def decorate(ax: Any, xlabel: str = "", ylabel: str = "", title: str = "", legend: float = 0.0,
+         grid: str = "major", fontsize: float | None = None) -> None:
+    """Label an axes (title at ``fontsize``); a legend of font size ``legend`` (0: none) and a grid ('' for none)."""
+    if xlabel:
+        ax.set_xlabel(xlabel)
+    if ylabel:
+        ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, **({} if fontsize is None else {"fontsize": fontsize}))
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=legend)
+    if grid:
+        ax.grid(alpha=0.3, which=grid)
+
+
+def save(fig: Any, path: str | os.PathLike[str], dpi: int = 100) -> None:
+    """Write the figure and free it."""
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)
+
+# ---------------------------------------------------------------- the progress line
+# ``[report 12/233] bars (steel) SPH n=25 (43 s, about 120 s left)``: a job plans its steps with an expected cost
+# each (estimated seconds); the time left is the remaining planned cost at the rate measured so far.
+
+
+def _print(line: str) -> None:
+    print(line, flush=True)
+
+
+class Progress:
+    """Counts the planned steps of a job and prints one line per step."""
+
+    def __init__(self, job: str, write: Callable[[str], None] = _print):
+        self.job = job
+        self.write = write
+        self.start = time.perf_counter()
+        self.costs: list[float] = []
+        self.count = 0
+        self.done = 0.0
+
+    def plan(self, costs: Sequence[float]) -> None:
+        """Add steps to the plan, with their expected costs (estimated seconds)."""
+        self.costs += [max(float(c), 1e-9) for c in costs]
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+    def left(self) -> str:
+        if self.done <= 0.0:
+            return "time left unknown"
+        remaining = sum(self.costs[max(self.count - 1, 0):])  # the current step and those after it
+        return f"about {self.elapsed() / self.done * remaining:.0f} s left"
+
+    def step(self, what: str) -> None:
+        """Start the next step (the previous one is done) and print its line."""
+        if 0 < self.count <= len(self.costs):
+            self.done += self.costs[self.count - 1]
+        self.count += 1
+        total = max(len(self.costs), self.count)
+        self.write(f"[{self.job} {self.count}/{total}] {what} ({self.elapsed():.0f} s, {self.left()})")
+
+    def note(self, what: str) -> None:
+        """A line about the current step (its result), indented under it."""
+        self.write(f"    {what}")
+
+
+def silent() -> Progress:
+    """A Progress that prints nothing (tests, library use)."""
+    return Progress("quiet", lambda line: None)

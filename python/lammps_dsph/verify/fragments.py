@@ -15,9 +15,8 @@ import numpy as np
 
 from ..dumps import Frame
 from ..runs import run_deck
-from .common import deck_path, example_dir, write_json
+from .common import deck_path, example_dir, pyplot, save, write_json
 from .materials import Elastic
-from .plots import pyplot, save
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 

@@ -13,7 +13,7 @@ import numpy as np
 from ..dumps import Array
 from ..inprocess import Measured, Session, run_inprocess
 from ..session import repo_root
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save
 
 ESTIMATES = ("sph", "cspm", "dsph")   # the columns of compute sph/interp, in order
 

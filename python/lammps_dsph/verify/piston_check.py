@@ -13,11 +13,9 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..runs import run_deck
-from .common import deck_path, example_dir, write_json
+from .common import Progress, deck_path, decorate, example_dir, pyplot, save, write_json
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
 from .piston import table as exact_table
-from .plots import decorate, pyplot, save
-from .progress import Progress
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
 DEFAULT_VISC = "0.6 0.6 0.1"  # the deck's default viscosity
@@ -62,8 +60,8 @@ def crossing(x: np.ndarray, values: np.ndarray, level: float, below: float | Non
     by linear interpolation between neighbouring columns; NaN if it never does."""
     order = np.argsort(x)
     x, values = x[order], values[order]
-    keep = np.ones(x.shape, dtype=bool) if below is None else x < below
-    x, values = x[keep], values[keep]
+    if below is not None:
+        x, values = x[x < below], values[x < below]
     d = values - level
     idx = np.nonzero(np.sign(d[:-1]) * np.sign(d[1:]) <= 0)[0]
     idx = idx[d[idx] != d[idx + 1]]
@@ -91,22 +89,25 @@ class Metrics:
     width_plastic: float
     exact: dict[str, float] = field(default_factory=dict)
 
+    def error(self, name: str, exact: str = "") -> float:
+        """A measured value relative to its exact one (of the same name, or ``exact``), minus 1."""
+        return float(getattr(self, name)) / self.exact[exact or name] - 1.0
+
     @property
     def hel_error(self) -> float:
-        return self.sigma_hel / self.exact["sigma_hel"] - 1.0
+        return self.error("sigma_hel")
 
     @property
     def hel_flat_error(self) -> float:
-        return self.sigma_hel_flat / self.exact["sigma_hel"] - 1.0
+        return self.error("sigma_hel_flat", "sigma_hel")
 
     @property
     def plastic_error(self) -> float:
-        return self.sigma_plastic / self.exact["sigma_plastic"] - 1.0
+        return self.error("sigma_plastic")
 
     def front_errors(self) -> tuple[float, float]:
         """Front position errors relative to the exact distance travelled."""
-        return (self.x_elastic / self.exact["x_elastic"] - 1.0,
-                self.x_plastic / self.exact["x_plastic"] - 1.0)
+        return self.error("x_elastic"), self.error("x_plastic")
 
 
 def flattest(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
@@ -133,17 +134,18 @@ def measure(profile: Profile, t: float, sol: PistonSolution) -> Metrics:
         raise ValueError("the measurement needs the two-wave answer")
     f = front_positions(sol, t)
     a, b, c = f["piston"], f["plastic"], f["elastic"]
-    s_pl, n_pl = window_mean(profile.x, profile.sigma_xx, a + 0.25 * (b - a), b - 0.25 * (b - a))
-    s_el, n_el = window_mean(profile.x, profile.sigma_xx, b + 0.25 * (c - b), c - 0.25 * (c - b))
-    u_pl, _ = window_mean(profile.x, profile.u, a + 0.25 * (b - a), b - 0.25 * (b - a))
-    u_el, _ = window_mean(profile.x, profile.u, b + 0.25 * (c - b), c - 0.25 * (c - b))
-    x_el = crossing(profile.x, profile.sigma_xx, 0.5 * s_el)
-    x_pl = crossing(profile.x, profile.sigma_xx, 0.5 * (s_el + s_pl), below=x_el)
-    s_flat = flattest(profile.x, profile.sigma_xx, x_pl, x_el)
-    w_el = (crossing(profile.x, profile.sigma_xx, 0.25 * s_el)
-            - crossing(profile.x, profile.sigma_xx, 0.75 * s_el))
-    w_pl = (crossing(profile.x, profile.sigma_xx, s_el + 0.25 * (s_pl - s_el), below=x_el)
-            - crossing(profile.x, profile.sigma_xx, s_el + 0.75 * (s_pl - s_el), below=x_el))
+    x, sxx = profile.x, profile.sigma_xx
+    plastic, elastic = (a + 0.25 * (b - a), b - 0.25 * (b - a)), (b + 0.25 * (c - b), c - 0.25 * (c - b))
+    s_pl, n_pl = window_mean(x, sxx, *plastic)
+    s_el, n_el = window_mean(x, sxx, *elastic)
+    u_pl, _ = window_mean(x, profile.u, *plastic)
+    u_el, _ = window_mean(x, profile.u, *elastic)
+    x_el = crossing(x, sxx, 0.5 * s_el)
+    x_pl = crossing(x, sxx, 0.5 * (s_el + s_pl), below=x_el)
+    s_flat = flattest(x, sxx, x_pl, x_el)
+    w_el = crossing(x, sxx, 0.25 * s_el) - crossing(x, sxx, 0.75 * s_el)
+    w_pl = (crossing(x, sxx, s_el + 0.25 * (s_pl - s_el), below=x_el)
+            - crossing(x, sxx, s_el + 0.75 * (s_pl - s_el), below=x_el))
     exact = {"sigma_hel": sol.hel.sigma_xx, "sigma_plastic": sol.plastic.sigma_xx, "u_hel": sol.hel.u,
              "u_plastic": sol.plastic.u, "x_elastic": c, "x_plastic": b}
     return Metrics(time=t, sigma_hel=s_el, sigma_plastic=s_pl, u_hel=u_el, u_plastic=u_pl,

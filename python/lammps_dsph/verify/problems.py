@@ -16,11 +16,11 @@ from ..dumps import Frame
 from ..inprocess import Measured, Session, run_inprocess
 from ..runs import Run, run_deck
 from .bars import L_BAR, BarResult, run_bars
+from .common import Progress
 from .functiontests import ESTIMATES, analogue, paper_sweep
 from .machdyn import LABEL as PEER
 from .machdyn import ULSPH_VON_MISES, run_bars_ulsph, separating_deck
 from .materials import ELASTIC, STEEL, impact_interface
-from .progress import Progress
 from .riemann import State, sample, star_state
 from .workprecision import Row, failed_row, timed
 

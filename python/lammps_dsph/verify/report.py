@@ -19,7 +19,7 @@ from ..inprocess import run_inprocess
 from ..session import repo_root
 from . import problems as pb
 from . import stability, taylor
-from .progress import Progress
+from .common import Progress
 from .workprecision import FLOOR, REPEATS, SHORT_RUN, Problem, Row, figures, pareto, problem_summary, table
 
 BIMATERIAL_BAR_METRICS = ["interface_stress", "interface_stress_L1", "interface_velocity"]

@@ -16,7 +16,7 @@ from .. import schemes
 from ..dumps import Frame
 from ..runs import run_deck
 from ..session import repo_root
-from .plots import pyplot, save
+from .common import pyplot, save
 from .problems import LIU, SOD, T_END, Tube, shock_errors
 from .riemann import State, sample, star_state
 

@@ -15,8 +15,7 @@ from numpy.typing import NDArray
 
 from ..result_line import ResultLine
 from ..runs import run_deck
-from .common import deck_path, example_dir, write_json
-from .plots import decorate, pyplot, save
+from .common import deck_path, decorate, example_dir, pyplot, save, write_json
 
 D_FLYER = 0.002  # must match examples/spall/in.spall
 

@@ -12,8 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
-from .common import Variant, deck_path, example_dir, write_json
-from .plots import pyplot, save
+from .common import Variant, deck_path, example_dir, pyplot, save, write_json
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
 R_DISK = 0.01      # m, the deck's radius

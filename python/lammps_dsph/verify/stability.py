@@ -14,21 +14,10 @@ import numpy as np
 
 from .. import schemes
 from ..runs import Run
-from .common import Variant, example_dir, write_json
-from .progress import Progress
+from . import stability_measures as sm
+from .common import Progress, Variant, example_dir, write_json
 from .reflogs import reference_log, reference_log_name, slug
 from .stability_cases import CASES, Row, StabilityCase, plate_metrics, run_name, run_variant
-from .stability_measures import (
-    SCHEMES,
-    Metrics,
-    plate_period_theory,
-    scheme_label,
-    short_error,
-    stop_kind,
-    stop_step,
-    table_row,
-    title,
-)
 from .stability_plots import FIGURES, plate_convergence_figure, summary_figure
 
 
@@ -46,7 +35,7 @@ def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Pro
     for v in case.variants(quick):
         progress.step(f"{case.name}: {v.label}, {schemes.load().label(v.scheme)}")
         r = run_variant(case, v, work / case.name / run_name(v))
-        progress.note(f"{'completed' if r.completed else 'STOPPED: ' + short_error(r.error)} ({r.wall_time:.1f} s)")
+        progress.note(f"{'completed' if r.completed else 'STOPPED: ' + sm.short_error(r.error)} ({r.wall_time:.1f} s)")
         runs.append(r)
     return runs
 
@@ -57,7 +46,7 @@ def evaluate(quick: bool, work: pathlib.Path, progress: Progress,
     results = {}
     for name in names or list(CASES):
         case = CASES[name]
-        results[name] = [(case, r, table_row(r), case.metrics(r)) for r in run_case(case, quick, work, progress)]
+        results[name] = [(case, r, sm.table_row(r), case.metrics(r)) for r in run_case(case, quick, work, progress)]
     return results
 
 
@@ -73,12 +62,12 @@ def _fmt(value: object, spec: str = ".2e") -> str:
     return str(value)
 
 
-def _num(m: Metrics, key: str) -> float:
+def _num(m: sm.Metrics, key: str) -> float:
     value = m.get(key)
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else float("nan")
 
 
-def case_note(case: StabilityCase, m: Metrics) -> str:
+def case_note(case: StabilityCase, m: sm.Metrics) -> str:
     """The case-specific column of the table."""
     spacing = (f"nn spacing {_num(m, 'min_nn_spacing_ratio'):.2f}-{_num(m, 'max_nn_spacing_ratio'):.2f} dx"
                if np.isfinite(_num(m, "min_nn_spacing_ratio")) else "")
@@ -99,12 +88,12 @@ def case_note(case: StabilityCase, m: Metrics) -> str:
     return note(m) if key in m else ""
 
 
-def _no_note(m: Metrics) -> str:
+def _no_note(m: sm.Metrics) -> str:
     return ""
 
 
 # the case-specific column of the other cases: (the metric that must be there, the text)
-NOTES: dict[str, tuple[str, Callable[[Metrics], str]]] = {
+NOTES: dict[str, tuple[str, Callable[[sm.Metrics], str]]] = {
     "stiff-contrast": ("steel_velocity_end", lambda m: f"steel vy {_num(m, 'steel_velocity_end'):.1f} m/s; max water "
                        f"p {_num(m, 'max_water_pressure_Pa') / 1e6:.0f} MPa"),
     "whipple-shield": ("cloud_length_m", lambda m: f"cloud L {1e3 * _num(m, 'cloud_length_m'):.1f} mm, W "
@@ -125,7 +114,7 @@ def markdown_table(rows: Sequence[Row]) -> str:
     for case, run, row, m in rows:
         status = "completed" if row["completed"] else f"stopped: `{row.get('error', '')}`"
         drift = _fmt(row.get('energy_drift')) if case.energy_conserved else "n/a"
-        lines.append(f"| {case.name} | {run.label} | {scheme_label(run)} | {status} | "
+        lines.append(f"| {case.name} | {run.label} | {sm.scheme_label(run)} | {status} | "
                      f"{drift} | {_fmt(row.get('min_rho_rel'), '.3f')} | "
                      f"{_fmt(row.get('max_fallbacks'))} | {_fmt(row.get('dt_min'))} | {_fmt(row.get('dt_max'))} | "
                      f"{case_note(case, m)} |")
@@ -140,7 +129,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
         if not sel:
             continue
         parts, verdict = [], []
-        for scheme in SCHEMES:
+        for scheme in sm.SCHEMES:
             label = schemes.load().label(scheme)
             mine = [(r, row, m) for r, row, m in sel if r.scheme == scheme]
             if not mine:
@@ -158,7 +147,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
                 text += f", completed but clumped or fractured: {', '.join(broken)}"
             if failed:
                 text += ", stopped: " + ", ".join(
-                    f"{r.label} at step {stop_step(row)} ({stop_kind(str(row.get('error', '')))})"
+                    f"{r.label} at step {sm.stop_step(row)} ({sm.stop_kind(str(row.get('error', '')))})"
                     for r, row in failed)
             parts.append(text)
             if len(ok) == len(mine) and not broken:
@@ -172,7 +161,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
 def scheme_sentence() -> str:
     """What each scheme of the table is, from examples/common/in.schemes."""
     table = schemes.load()
-    return "; ".join(f"{table.label(s)} = `{table[s].keywords or 'the package defaults'}`" for s in SCHEMES)
+    return "; ".join(f"{table.label(s)} = `{table[s].keywords or 'the package defaults'}`" for s in sm.SCHEMES)
 
 
 def stability_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str:
@@ -233,14 +222,14 @@ def write_examples_from(results: dict[str, list[Row]]) -> None:
         case = CASES[name]
         data: dict[str, object] = {"case": case.title, "profile": "full",
                                    "command": f"python -m lammps_dsph stability --examples --case {name}",
-                                   "schemes": {s: schemes.load()[s].keywords for s in SCHEMES}}
+                                   "schemes": {s: schemes.load()[s].keywords for s in sm.SCHEMES}}
         variants: dict[str, object] = {}
         refdir = folder / "reference"
         for old in list(refdir.glob(f"log.{name}.*.ref")) + list(refdir.glob(f"log.*.{name}.*.g++.*")):
             old.unlink()
         refdir.mkdir(exist_ok=True)
         for _, run, row, m in items:
-            variants[title(run)] = {"variables": dict(run.variables), **row, **m}
+            variants[sm.title(run)] = {"variables": dict(run.variables), **row, **m}
             refname = reference_log_name(run.text or "", f"{name}.{slug(run.label)}.{run.scheme}")
             (refdir / refname).write_text(reference_log(run.text, keep_rows=12) if run.text else "(no log)\n")
         data["variants"] = variants
@@ -261,7 +250,7 @@ def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGEN
     case = CASES["oscillating-plate"]
     path = example_dir(case.name) / "results.json"
     data = json.loads(path.read_text())
-    series: dict[str, list[Metrics]] = dict(data.get("period_convergence", {}).get("series", {}))
+    series: dict[str, list[sm.Metrics]] = dict(data.get("period_convergence", {}).get("series", {}))
     progress.plan([case.seconds[1] * (0.002 / dx) ** 3 for _ in names for dx in dxs])
     for scheme in names:
         series[scheme] = []
@@ -271,12 +260,12 @@ def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGEN
                                    "tend": tend})
             progress.step(f"plate convergence: {v.label}, {schemes.load().label(scheme)}")
             run = run_variant(case, v, work_dir() / "plate-convergence" / run_name(v))
-            row: Metrics = {"dx_m": dx, "particles_across": round(0.02 / dx), **table_row(run),
+            row: sm.Metrics = {"dx_m": dx, "particles_across": round(0.02 / dx), **sm.table_row(run),
                             **plate_metrics(run)}
             progress.note(f"period {_num(row, 'period_s'):.4f} s ({run.wall_time:.0f} s)")
             series[scheme].append(row)
     out: dict[str, object] = {"command": "python -m lammps_dsph stability --plate-convergence",
-                              "period_theory_s": plate_period_theory(), "tend_s": float(tend), "series": series}
+                              "period_theory_s": sm.plate_period_theory(), "tend_s": float(tend), "series": series}
     data["period_convergence"] = out
     write_json(path, data, indent=2)
     plate_convergence_figure(out, example_dir(case.name) / "period-convergence.png")
@@ -291,7 +280,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--case", action="append", choices=list(CASES), help="only these cases (with --examples)")
     parser.add_argument("--plate-convergence", action="store_true",
                         help="the plate's period at dx 4, 2, 1 mm (examples/oscillating-plate/results.json)")
-    parser.add_argument("--scheme", action="append", choices=list(SCHEMES),
+    parser.add_argument("--scheme", action="append", choices=list(sm.SCHEMES),
                         help="with --plate-convergence: only these schemes (the other series are kept)")
 
 

@@ -11,18 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
+from . import stability_measures as sm
 from .common import Case, Variant
 from .reflogs import slug
-from .stability_measures import (
-    BASE_COLUMNS,
-    SCHEMES,
-    Metrics,
-    closed_rings,
-    oscillation_period,
-    plate_period_theory,
-    sim_time,
-    spacing_ratios,
-)
 
 
 @dataclass
@@ -32,7 +23,7 @@ class StabilityCase(Case):
 
     extra_columns: tuple[str, ...] = ()
     variants: Callable[[bool], list[Variant]] = lambda quick: []
-    metrics: Callable[[Run], Metrics] = lambda run: {}
+    metrics: Callable[[Run], sm.Metrics] = lambda run: {}
     seconds: tuple[float, float] = (1.0, 1.0)
     timeout: float = 900.0
     results: str = "results.json"  # the file of the example folder the table's runs go to
@@ -52,13 +43,13 @@ def run_name(variant: Variant) -> str:
 def run_variant(case: StabilityCase, variant: Variant, out_dir: pathlib.Path, timeout: float | None = None) -> Run:
     """One variant of a case; a stopped, crashed or timed-out run is reported in the Run."""
     return run_deck(case.deck, variant.deck_variables(), out_dir=out_dir, label=variant.label,
-                    history=BASE_COLUMNS + case.extra_columns, timeout=timeout or case.timeout)
+                    history=sm.BASE_COLUMNS + case.extra_columns, timeout=timeout or case.timeout)
 
 
 def _variants(case: str, labels: dict[str, dict[str, str]], common: dict[str, str]) -> list[Variant]:
     """Each label's deck variables (over the common ones) with every scheme of the table."""
     return [Variant(label, scheme, variables=dict(sorted({**common, **lv}.items())))
-            for label, lv in labels.items() for scheme in SCHEMES]
+            for label, lv in labels.items() for scheme in sm.SCHEMES]
 
 
 # -- oscillating plate and rubber rings: without and with artificial stress
@@ -94,23 +85,23 @@ def _frame_spacing(run: Run, dx: float) -> tuple[float, float]:
     frames = run.frames + ([run.final] if run.final is not None else [])
     if not frames:
         return float("nan"), float("nan")
-    ratios = [spacing_ratios(f, dx) for f in frames]
+    ratios = [sm.spacing_ratios(f, dx) for f in frames]
     return min(r[0] for r in ratios), max(r[1] for r in ratios)
 
 
-def _spacing_metrics(run: Run, out: Metrics) -> Metrics:
+def _spacing_metrics(run: Run, out: sm.Metrics) -> sm.Metrics:
     lo, hi = _frame_spacing(run, float(run.variables["dx"]))
     out["min_nn_spacing_ratio"], out["max_nn_spacing_ratio"] = lo, hi
     out["clumping_or_fracture"] = bool(lo < 0.5 or hi > 1.5) if np.isfinite(lo) else None
     return out
 
 
-def plate_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
-    theory = plate_period_theory()
+def plate_metrics(run: Run) -> sm.Metrics:
+    out: sm.Metrics = {}
+    theory = sm.plate_period_theory()
     out["period_theory_s"] = theory
     if run.history and "ytip" in run.history:
-        period = oscillation_period(sim_time(run), run.history["ytip"])
+        period = sm.oscillation_period(sm.sim_time(run), run.history["ytip"])
         out["period_s"] = period
         out["period_rel_error"] = (period - theory) / theory if np.isfinite(period) else float("nan")
         out["max_tip_displacement_m"] = float(np.nanmax(np.abs(run.history["ytip"])))
@@ -121,15 +112,15 @@ def rings_variants(quick: bool) -> list[Variant]:
     return _astress_variants("rubber-rings", 0.002 if quick else 0.001, "0.012")
 
 
-def rings_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
+def rings_metrics(run: Run) -> sm.Metrics:
+    out: sm.Metrics = {}
     if run.history and "v_ring1" in run.history:
         out["ring1_velocity_start"] = float(run.history["v_ring1"][0])
         out["ring1_velocity_end"] = float(run.history["v_ring1"][-1])
     frames = run.frames + ([run.final] if run.final is not None else [])
     if frames:
         # the fewest rings still closed around their centre in any frame (2: both whole)
-        out["closed_rings_min"] = min(closed_rings(f, float(run.variables["dx"])) for f in frames)
+        out["closed_rings_min"] = min(sm.closed_rings(f, float(run.variables["dx"])) for f in frames)
     return _spacing_metrics(run, out)
 
 
@@ -146,8 +137,8 @@ def stiff_variants(quick: bool) -> list[Variant]:
     return _variants("stiff-contrast", labels, common)
 
 
-def stiff_metrics(run: Run) -> Metrics:
-    out: Metrics = {}
+def stiff_metrics(run: Run) -> sm.Metrics:
+    out: sm.Metrics = {}
     h = run.history
     if h and "v_steel" in h:
         out["steel_velocity_end"] = float(h["v_steel"][-1])
@@ -179,10 +170,10 @@ def whipple_variants(quick: bool) -> list[Variant]:
     return runs
 
 
-def whipple_metrics(run: Run) -> Metrics:
+def whipple_metrics(run: Run) -> sm.Metrics:
     """Debris cloud behind the plate: particles with x > t (the plate's rear face);
     length = max x - t, width = the extent in y; the front speed = max vx."""
-    out: Metrics = {}
+    out: sm.Metrics = {}
     f = run.final
     if f is None:
         return out
@@ -210,7 +201,7 @@ def degenerate_variants(quick: bool) -> list[Variant]:
     return _variants("degenerate", {c: {"config": c} for c in DEGENERATE}, {"nsteps": "200", "every": "1"})
 
 
-def degenerate_metrics(run: Run) -> Metrics:
+def degenerate_metrics(run: Run) -> sm.Metrics:
     f = run.final
     if f is None:
         return {}
@@ -234,7 +225,7 @@ def stack_variants(quick: bool) -> list[Variant]:
             if v.scheme in LONG_LOAD_SCHEMES]
 
 
-def stack_metrics(run: Run) -> Metrics:
+def stack_metrics(run: Run) -> sm.Metrics:
     """The largest speed (exact: 0; the perturbation is 1.5e-14 m/s) and its growth rate
     per dx/c_L (interface_lattice.growth_rate)."""
     from .interface_lattice import growth_rate
@@ -253,7 +244,7 @@ def block_variants(quick: bool) -> list[Variant]:
     return [v for v in _variants("resting-block", labels, common) if v.scheme in LONG_LOAD_SCHEMES]
 
 
-def block_metrics(run: Run) -> Metrics:
+def block_metrics(run: Run) -> sm.Metrics:
     """The kinetic energy after gravity is ramped in: its largest value over the last
     fifth of the run over that over the first fifth after the ramp (< 1: it decays)."""
     h = run.history
@@ -287,4 +278,4 @@ CASES: dict[str, StabilityCase] = {c.name: c for c in (
 )}
 
 
-Row = tuple[StabilityCase, Run, Metrics, Metrics]
+Row = tuple[StabilityCase, Run, sm.Metrics, sm.Metrics]

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..dumps import Frame
 from ..runs import Run
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save
 from .stability_cases import Row
 from .stability_measures import SCHEMES, plate_period_theory, short_error, sim_time, title
 

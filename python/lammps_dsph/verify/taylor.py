@@ -11,8 +11,7 @@ from collections.abc import Sequence
 from dataclasses import asdict
 
 from . import timestep
-from .common import write_json
-from .progress import Progress
+from .common import Progress, write_json
 from .reflogs import reference_log, reference_log_name
 from .taylor_figures import convergence_figure, final_shape_figure, profile_figure, summary, work_precision_figure
 from .taylor_runs import CASES, D0_MM, L0_MM, PEER, TaylorRun, _fmt, _pct, label, series, taylor_dir

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..dumps import read_frame
 from ..session import repo_root
-from .plots import decorate, save
+from .common import decorate, save
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
 

@@ -12,8 +12,7 @@ from dataclasses import asdict, dataclass, field
 from .. import schemes
 from ..runs import run_deck
 from . import taylor_profile
-from .common import example_dir
-from .progress import Progress
+from .common import Progress, example_dir
 
 L0_MM = 25.4
 D0_MM = 7.62

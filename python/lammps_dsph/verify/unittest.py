@@ -64,13 +64,9 @@ class Config:
         text = self.data.get(key) or ""
         return [line for line in str(text).splitlines() if line.strip()]
 
-    @property
-    def skip(self) -> list[str]:
-        return str(self.refs.get("skip_tests") or "").split()
-
-    @property
-    def physics(self) -> list[str]:
-        return str(self.refs.get("physics") or "").split()
+    def words(self, key: str) -> list[str]:
+        """A reference setting as words (skip_tests, physics, global_since_first)."""
+        return str(self.refs.get(key) or "").split()
 
     @property
     def sph_fix(self) -> str:
@@ -97,24 +93,25 @@ class Config:
         return lines + [f"pair_coeff {c}" for c in self.lines("pair_coeff")]
 
     def post(self) -> list[str]:
-        lines = self.lines("post_commands")
-        if self.data.get("timestep"):
-            lines.append(f"timestep {self.data['timestep']}")
-        return lines
+        step = self.data.get("timestep")
+        return self.lines("post_commands") + ([f"timestep {step}"] if step else [])
+
+
+def _sibling(path: str, suite: str) -> str:
+    return os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), os.pardir, os.pardir, suite, "tests",
+                                         os.path.basename(path)))
 
 
 def reference_path(path: str) -> str:
     """The package's reference file of a test in LAMMPS's format."""
-    folder = os.path.dirname(os.path.abspath(path))
-    return os.path.normpath(os.path.join(folder, os.pardir, os.pardir, "sph-dsph", "tests",
-                                         os.path.basename(path)))
+    return _sibling(path, "sph-dsph")
 
 
-def test_path(reference: str) -> str:
-    """The test in LAMMPS's format of a package reference file."""
-    folder = os.path.dirname(os.path.abspath(reference))
-    return os.path.normpath(os.path.join(folder, os.pardir, os.pardir, "force-styles", "tests",
-                                         os.path.basename(reference)))
+def test_path(path: str) -> str:
+    """The test in LAMMPS's format of a reference file (or path itself if it is one)."""
+    if not os.path.exists(reference_path(path)) and os.path.exists(_sibling(path, "force-styles")):
+        return _sibling(path, "force-styles")
+    return path
 
 
 def load(path: str) -> Config:
@@ -138,9 +135,9 @@ def _setup_lines(cfg: Config, newton: str, replicate: bool = False) -> list[str]
 
 def _output_lines(tag: str, cfg: Config) -> list[str]:
     extra = f" c_{cfg.refs['peratom_compute']}[*]" if cfg.refs.get("peratom_compute") else ""
+    # the dump names the fix columns f_ID[k]; QUANTITIES calls the fix "sph"
     columns = "id mass x y z vx vy vz fx fy fz c_dsph_pa[1] c_dsph_pa[2] " + " ".join(
         f"f_{cfg.sph_fix}[{k}]" for k in range(1, 8))
-    # the dump names the fix columns f_ID[k]; QUANTITIES calls the fix "sph"
     lines = [f"write_dump all custom {tag}.dump {columns}{extra} modify sort id format float %.17g",
              f'print "PE_{tag} $(pe:%.17g)"']
     if cfg.refs.get("global_compute"):
@@ -210,19 +207,13 @@ def evaluate(cfg: Config, variant: str = "plain", workdir: str | None = None) ->
 
 
 def _block(ids: np.ndarray, values: np.ndarray) -> Literal:
-    rows = []
-    for i, row in zip(ids.astype(int), values):
-        rows.append(f"{i:4d} " + " ".join(f"{v: .17e}" for v in np.atleast_1d(row)))
-    return Literal("\n".join(rows) + "\n")
+    return Literal("".join(f"{i:4d} " + " ".join(f"{v: .17e}" for v in np.atleast_1d(row)) + "\n"
+                           for i, row in zip(ids.astype(int), values)))
 
 
 def _parse_block(text: str) -> dict[int, np.ndarray]:
-    out = {}
-    for line in str(text).splitlines():
-        parts = line.split()
-        if parts:
-            out[int(parts[0])] = np.array([float(v) for v in parts[1:]])
-    return out
+    rows = [line.split() for line in str(text).splitlines() if line.split()]
+    return {int(r[0]): np.array([float(v) for v in r[1:]]) for r in rows}
 
 
 def _table(res: dict[str, np.ndarray], key: str) -> np.ndarray:
@@ -255,13 +246,10 @@ def generate(path: str, lammps_version: str = "22 Jul 2025") -> None:
     data = dict(cfg.refs)
     data["lammps_version"] = lammps_version
     data["date_generated"] = datetime.date.today().isoformat()
-    ids = res["init"]["id"]
-    data["natoms"] = len(ids)
-    for key in _keys(cfg, "init"):
-        data[f"init_{key}"] = _block(ids, _table(res["init"], key))
-    for key in _keys(cfg, "run"):
-        data[f"run_{key}"] = _block(res["run"]["id"], _table(res["run"], key))
+    data["natoms"] = len(res["init"]["id"])
     for tag in ("init", "run"):
+        for key in _keys(cfg, tag):
+            data[f"{tag}_{key}"] = _block(res[tag]["id"], _table(res[tag], key))
         if "__global__" in res[tag]:
             g = res[tag]["__global__"]
             data[f"{tag}_global"] = " ".join([str(len(g))] + [f"{float(x):.17e}" for x in g])
@@ -294,7 +282,7 @@ def compare(cfg: Config, res: dict[str, dict[str, np.ndarray]], variant: str,
             bad = np.abs(got - ref) > eps * np.maximum(scale, 1.0 if absolute else 0.0)
             # values relative to the compute's first evaluation start again in a new input
             if variant in ("restart", "data"):
-                for since_first in str(cfg.refs.get("global_since_first") or "").split():
+                for since_first in cfg.words("global_since_first"):
                     bad[int(since_first) - 1] = False
             for k in np.where(bad)[0]:
                 problems.append(f"{variant}: {tag}_global value {k + 1}: expected {ref[k]:.16e}, got {got[k]:.16e}")
@@ -332,7 +320,7 @@ def physics_checks(cfg: Config, res: dict[str, dict[str, np.ndarray]]) -> list[s
     total = np.abs(f.sum(axis=0))
     if np.max(total) > 1e-10 * np.sum(np.abs(f)):
         problems.append(f"net force {total} is not zero (momentum not conserved)")
-    if "energy" in cfg.physics:
+    if "energy" in cfg.words("physics"):
         v = _table(init, "vel")
         power = np.sum(f * v) + np.sum(init["mass"] * init["c_dsph_pa[2]"])
         scale = np.sum(np.abs(f * v)) + np.sum(np.abs(init["mass"] * init["c_dsph_pa[2]"]))
@@ -348,14 +336,13 @@ VARIANTS = ["plain", "newton_off", "omp", "mpi2", "mpi4", "restart", "data", "re
 
 def check(path: str, variants: list[str] | None = None) -> list[str]:
     """Problems of a test (its file in LAMMPS's format, or its reference file)."""
-    if not os.path.exists(reference_path(path)) and os.path.exists(test_path(path)):
-        path = test_path(path)
+    path = test_path(path)
     cfg = load(path)
     if not cfg.refs:
         return [f"{path}: no reference file {reference_path(path)}"]
     problems: list[str] = []
     for variant in variants or VARIANTS:
-        if variant in cfg.skip:
+        if variant in cfg.words("skip_tests"):
             continue
         res = evaluate(cfg, variant)
         if variant == "plain":
@@ -373,9 +360,7 @@ def job(args: argparse.Namespace) -> int:
     """Check (or with --generate write the references of) the files of add_arguments
     (python -m lammps_dsph unittest)."""
     status = 0
-    for path in args.files:
-        if not os.path.exists(reference_path(path)) and os.path.exists(test_path(path)):
-            path = test_path(path)
+    for path in map(test_path, args.files):
         if args.generate:
             generate(path)
             print(f"wrote references into {reference_path(path)}")

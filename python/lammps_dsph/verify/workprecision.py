@@ -12,7 +12,7 @@ from typing import TypeVar
 import numpy as np
 
 from ..runs import Run
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save
 
 FLOOR = 1e-16        # an error of exactly 0 is plotted at this value
 PEERS = ("smd/ulsph (MACHDYN)",)
