@@ -16,6 +16,7 @@ from lammps_dsph.verify import problems, report
 from lammps_dsph.verify.common import Progress
 from lammps_dsph.verify.machdyn import LABEL as PEER
 from lammps_dsph.verify.riemann import State, star_state
+from lammps_dsph.verify.taylor_runs import CASES, load_run, run_folder
 from lammps_dsph.verify.workprecision import Row, slope
 
 # The tests read one quick report, made once (xdist group "report": one worker), in a
@@ -192,6 +193,35 @@ def test_sod_shock_tube_against_exact_riemann_solution(quick):
     # at 720; whole tube 0.99x / 0.98x / 1.02x / 1.00x at 720 / 1440 / 2160 / 2880)
     _assert_gas_default_against_summation(quick[1], "sod", (720, 1440, 2160, 2880))
     assert not by["SPH (paper)"].completed          # rho < 0 at the 8:1 density jump
+
+
+@reads_the_report
+def test_coarse_copper_190_dsph(quick):
+    # the report's Taylor run of copper at 190 m/s, DSPH, n = 6 (640 particles); the bands were measured
+    # (examples/taylor-bar/README.md): L_f = 19.34 mm (experiment 16.21; 18.64 at n = 12), D_f = 14.10 mm
+    # (experiment 13.56, D0 = 7.62), at rest at 51 us (K < 1 % K0) + 10 us, energy balance 1.6e-3 (8.5e-4 at
+    # n = 12).  The balance measures the wall: with a 16x stiffer penalty wall (-var kw 4) this run gives
+    # 3.0e-2, about the error of the former fix wall/reflect, and this test fails.
+    case = CASES["cu-190"]
+    run = load_run(quick[2] / "taylor-runs" / run_folder("cu-190", "dsph", 6) / "run.json")
+    assert run is not None and run.completed, run
+    assert run.particles == 640
+    # shorter than L0, and within a band around the experiment that holds at n = 6..12
+    assert run.length < 25.4 * 0.85
+    assert 0.95 * case.L_exp < run.length < 1.30 * case.L_exp
+    # the impact face mushrooms: well beyond D0, near the measured 13.56 mm
+    assert run.diameter > 1.5 * 7.62
+    assert abs(run.diameter - case.D_exp) / case.D_exp < 0.12
+    # at rest within the Taylor deceleration time (stopped at K < 1 % K0, + 10 us)
+    assert 35.0 < run.t_final_us < 90.0
+    # kinetic + internal (plastic work, viscous heat) + wall energy = initial kinetic energy
+    assert abs(run.energy_balance) < 4e-3
+    # the final shape against the measured profile r(z): the runner finds the run's dump
+    # (the report's column was empty while it looked in the wrong folder)
+    assert 0.0 < run.profile_error < 0.5, run.profile_error
+    # the time-step series' run at the deck's cfl 0.3 is this run, not a second one
+    assert not (quick[2] / "taylor-runs" / run_folder("cu-190", "dsph", 6, 0.3)).exists()
+    assert "| cu-190 DSPH (Riemann interface, defaults), n = 6 | 0.3 |" in quick[0]
 
 
 def test_a_failing_section_is_a_visible_failed_section(tmp_path):

@@ -162,7 +162,6 @@ def test_time_step_series_order_of_a_known_error():
     assert math.isnan(failed.order("q"))
     text = "\n".join(timestep.table([series, failed], ["q"]))
     assert "| quadratic | 0.3 |" in text and "FAILED: ERROR: x" in text and "order in the time step: q 2.00" in text
-    assert [f for f, _ in timestep.run_series(lambda f: f, (0.075, 0.3, 0.15))] == [0.3, 0.15, 0.075]
 
 
 def test_cfl_variable_sets_the_time_step_of_the_bars(tmp_path):

@@ -1,7 +1,7 @@
-"""Taylor bar (examples/taylor-bar): one coarse 3D run with robust physics, and the
-failure path of the runner.
+"""Taylor bar (examples/taylor-bar): the failure path of the runner and the deck's rod (the
+coarse 3D run with robust physics is the quick report's, test_report.py::test_coarse_copper_190_dsph).
 
-The bands were measured (examples/taylor-bar/README.md): copper at 190 m/s, DSPH,
+The bands of that test were measured (examples/taylor-bar/README.md): copper at 190 m/s, DSPH,
 n = 6 particles across the diameter (640 particles, 5 s on one rank) gives L_f = 19.34 mm
 (experiment 16.21; 18.64 at n = 12), D_f = 14.10 mm (experiment 13.56, D0 = 7.62), the
 run ends at 61 us (at rest, K < 1 % K0, at 51 us, + 10 us) with an energy balance
@@ -29,27 +29,6 @@ from lammps_dsph.verify.taylor_runs import (
     spacing,
     taylor_dir,
 )
-
-
-@pytest.mark.slow
-def test_coarse_copper_190_dsph(tmp_path):
-    case = CASES["cu-190"]
-    run = run_case(case, "dsph", 6, tmp_path)
-    assert run.completed, run.error
-    assert run.particles == 640
-    # shorter than L0, and within a band around the experiment that holds at n = 6..12
-    assert run.length < 25.4 * 0.85
-    assert 0.95 * case.L_exp < run.length < 1.30 * case.L_exp
-    # the impact face mushrooms: well beyond D0, near the measured 13.56 mm
-    assert run.diameter > 1.5 * 7.62
-    assert abs(run.diameter - case.D_exp) / case.D_exp < 0.12
-    # at rest within the Taylor deceleration time (stopped at K < 1 % K0, + 10 us)
-    assert 35.0 < run.t_final_us < 90.0
-    # kinetic + internal (plastic work, viscous heat) + wall energy = initial kinetic energy
-    assert abs(run.energy_balance) < 4e-3
-    # the final shape against the measured profile r(z): the runner finds the run's dump
-    # (the report's column was empty while it looked in the wrong folder)
-    assert 0.0 < run.profile_error < 0.5, run.profile_error
 
 
 def test_failed_run_is_reported_not_raised(tmp_path):

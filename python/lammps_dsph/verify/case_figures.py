@@ -23,9 +23,6 @@ def hugoniot_pressure(striker: ShockSolid, target: ShockSolid, v: float) -> floa
     return float(hugoniot_interface(striker, target, v)[1])
 
 
-# ---------------------------------------------------------------- measures of the two-block scene
-
-
 def steel_first_column(final: Frame, dx: float) -> Array:
     """rho/rho0 - 1 of the striker column next to the interface (initial x in (-dx, 0))."""
     striker = final["type"] == 1
@@ -74,9 +71,6 @@ def summarize(run: Run, dx: float) -> Metrics:
     return out
 
 
-# ---------------------------------------------------------------- figures shared by the cases
-
-
 def _deformation_panels(runs: Runs, path: str, title: str) -> None:
     plt = pyplot()
     fig, axes = plt.subplots(1, len(runs), figsize=(4.6 * len(runs), 3.2), constrained_layout=True, squeeze=False)
@@ -107,9 +101,6 @@ def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: 
     save(fig, path, 110)
 
 
-# ---------------------------------------------------------------- case 1
-
-
 def case1_figure(runs: Runs, folder: str) -> None:
     runs1400 = {k: v for k, v in runs.items() if "4000" not in k}
     _deformation_panels(runs1400, os.path.join(folder, "deformation.png"),
@@ -129,9 +120,6 @@ def case1_figure(runs: Runs, folder: str) -> None:
 
 def case1_metrics(runs: Runs) -> Metrics:
     return {label: summarize(r, DX) for label, r in runs.items()}
-
-
-# ---------------------------------------------------------------- cases 2 and 6: point A
 
 
 def _loading(r: Run) -> tuple[Array, Array]:
@@ -213,9 +201,6 @@ def case6_metrics(runs: Runs) -> Metrics:
     return out
 
 
-# ---------------------------------------------------------------- case 3
-
-
 def case3_figure(runs: Runs, folder: str) -> None:
     _histories(runs, "v_striker", "striker centre-of-mass velocity (m/s)",
                os.path.join(folder, "striker-velocity.png"),
@@ -235,15 +220,9 @@ def case3_metrics(runs: Runs) -> Metrics:
     return out
 
 
-# ---------------------------------------------------------------- case 4
-
-
 def case4_figure(runs: Runs, folder: str) -> None:
     _deformation_panels(runs, os.path.join(folder, "deformation.png"),
                         "Summation density, steel onto aluminium at 140 m/s, step 1400")
-
-
-# ---------------------------------------------------------------- case 5
 
 
 def case5_figure(runs: Runs, folder: str) -> None:
@@ -273,9 +252,6 @@ def case5_metrics(runs: Runs) -> Metrics:
         dxy = np.hypot(d.final["x"] - ed.final["x"], d.final["y"] - ed.final["y"])
         out["final_position_max_difference_over_dx"] = float(np.max(dxy) / DX)
     return out
-
-
-# ---------------------------------------------------------------- case 7
 
 
 def beam_openings(out_dir: str, nx: int = 40) -> tuple[Array, Array]:

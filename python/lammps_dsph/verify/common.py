@@ -92,9 +92,6 @@ def _default(value: object) -> object:
     return str(value)
 
 
-# ---------------------------------------------------------------- figures (matplotlib, Agg, PNG)
-
-
 def pyplot() -> ModuleType:
     """matplotlib.pyplot on the Agg backend (no display needed)."""
     import matplotlib
@@ -125,17 +122,14 @@ def save(fig: Any, path: str | os.PathLike[str], dpi: int = 100) -> None:
     fig.savefig(path, dpi=dpi)
     pyplot().close(fig)
 
-# ---------------------------------------------------------------- the progress line
-# ``[report 12/233] bars (steel) SPH n=25 (43 s, about 120 s left)``: a job plans its steps with an expected cost
-# each (estimated seconds); the time left is the remaining planned cost at the rate measured so far.
-
 
 def _print(line: str) -> None:
     print(line, flush=True)
 
 
 class Progress:
-    """Counts the planned steps of a job and prints one line per step."""
+    """The progress line of a long job, ``[report 12/233] bars (steel) SPH n=25 (43 s, about 120 s left)``: the
+    steps are planned with expected costs (s); the time left is the planned cost left at the rate so far."""
 
     def __init__(self, job: str, write: Callable[[str], None] = _print):
         self.job = job

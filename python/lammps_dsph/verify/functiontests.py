@@ -4,7 +4,6 @@ DSPH estimates of compute sph/interp against the exact field."""
 from __future__ import annotations
 
 import argparse
-import json
 import os
 from dataclasses import dataclass, field
 
@@ -13,7 +12,7 @@ import numpy as np
 from ..dumps import Array
 from ..inprocess import Measured, Session, run_inprocess
 from ..session import repo_root
-from .common import decorate, pyplot, save
+from .common import decorate, pyplot, save, write_json
 
 ESTIMATES = ("sph", "cspm", "dsph")   # the columns of compute sph/interp, in order
 
@@ -95,8 +94,7 @@ def analogue(deck: str, dim: int, shape: str, seed: int = 4928, jitter: float = 
     particle spacing (and h, the jitter) by k on the same domain."""
 
     def measure(session: Session) -> AnalogueResult:
-        order = np.argsort(session.atoms("id"))
-        types = session.atoms("type")[order]
+        types = session.atoms("type")[np.argsort(session.atoms("id"))]
         ncols = 4 + 3 * dim
         value = _by_id(session, "value", ncols)
         grad = _by_id(session, "grad", ncols)
@@ -142,9 +140,7 @@ def run_example(example_dir: str, quiet: bool = False) -> dict[str, object]:
                 "gradient_max_rel_error": r.gradient_max_rel_error,
                 "dsph_gradient_fallbacks": r.dsph_gradient_fallbacks,
             }
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(results, fh, indent=2)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), results, indent=2)
     if not quiet:
         print_summary(sweep.max_errors(), {k: v for k, v in results.items() if k[0].isdigit()})
     return results
@@ -152,18 +148,18 @@ def run_example(example_dir: str, quiet: bool = False) -> dict[str, object]:
 
 def print_summary(paper: dict[str, dict[str, float]], analogues: dict[str, object]) -> None:
     """The table `python -m lammps_dsph function-tests` prints: each estimate's largest error."""
+    def row(label: str, errors: dict[str, float]) -> None:
+        print(f"  {label:28s} " + " ".join(f"{errors[s]:12.4g}" for s in ESTIMATES))
+
     print("Function tests (Yan, Xu & Zhang 2013, Sections 2-3): largest error at particle 10")
     print(f"  {'test':28s} {'SPH':>12s} {'CSPM':>12s} {'DSPH':>12s}")
-    for key, label in (("value_eq7_max_abs_error", "value, eq (7), exact 100"),
-                       ("derivative_eq9_max_abs_error", "derivative, eq (9), exact 10")):
-        row = paper[key]
-        print(f"  {label:28s} {row['sph']:12.4g} {row['cspm']:12.4g} {row['dsph']:12.4g}")
+    row("value, eq (7), exact 100", paper["value_eq7_max_abs_error"])
+    row("derivative, eq (9), exact 10", paper["derivative_eq9_max_abs_error"])
     print("2D/3D analogues (jittered particles): largest relative error over all particles")
     for key, entry in analogues.items():
         assert isinstance(entry, dict)
-        v, g = entry["value_max_rel_error"], entry["gradient_max_rel_error"]
-        print(f"  {key + ' value':28s} {v['sph']:12.4g} {v['cspm']:12.4g} {v['dsph']:12.4g}")
-        print(f"  {key + ' gradient':28s} {g['sph']:12.4g} {g['cspm']:12.4g} {g['dsph']:12.4g}")
+        row(key + " value", entry["value_max_rel_error"])
+        row(key + " gradient", entry["gradient_max_rel_error"])
 
 
 def sweep_error_maps(sweep: PaperSweep, path: str) -> None:

@@ -44,9 +44,6 @@ def exact_striker_mean_velocity(t_over_T: np.ndarray, v: float) -> np.ndarray:
     return np.where(t < 1.0, v * (1.0 - t), 0.0)
 
 
-# ---------------------------------------------------------------- elastic bars
-
-
 def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int) -> Row:
     if not r.completed:
         return failed_row(problem, scheme, r.n, 8 * r.n, r.run.error, L_BAR / r.n)
@@ -129,8 +126,6 @@ def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer
                                    peer_root=peer_root if striker == PEER_STRIKER else None,
                                    peer_resolutions=peer_resolutions)]
 
-
-# ---------------------------------------------------------------- separating blocks
 
 SEP_L = 0.02  # block length, m (examples/separating-blocks)
 
@@ -225,8 +220,6 @@ def separating_costs(resolutions: Sequence[int], peer: bool = True) -> list[floa
     return out + ([20.0 * n ** 3 * SECONDS_PER_PARTICLE_STEP for n in resolutions] if peer else [])
 
 
-# ---------------------------------------------------------------- function tests
-
 FT_SWEEP = (np.array([-0.5, -0.25, 0.0, 0.25, 0.45]), np.array([-0.5, -0.25, 0.0, 0.5, 0.95]))
 
 
@@ -269,9 +262,6 @@ def function_test_problems(root: str, ks_1d: Sequence[int], ks_nd: Sequence[int]
 
 def function_test_costs(ks_1d: Sequence[int], ks_nd: Sequence[int]) -> list[float]:
     return [0.1] * (len(ks_1d) + 2 * len(ks_nd))
-
-
-# ---------------------------------------------------------------- shock tubes
 
 
 @dataclass(frozen=True)

@@ -121,9 +121,6 @@ def problem_rows(root: str, p: Profile, progress: Progress) -> list[Row]:
     return rows
 
 
-# ---------------------------------------------------------------- sections of other modules
-
-
 @dataclass
 class Section:
     """A section of another module: its title, what it costs, and how to make it."""
@@ -154,9 +151,6 @@ def run_section(section: Section, progress: Progress) -> tuple[str, str]:
         where = traceback.format_exc(limit=-3).strip().replace("\n", "\n    ")
         return section.title, (f"## {section.title}: FAILED\n\nThis section failed: {type(exc).__name__}: "
                                f"{' '.join(str(exc).split())[:300]}\n\n    {where}\n")
-
-
-# ---------------------------------------------------------------- the report
 
 
 def machine_info() -> dict[str, str]:

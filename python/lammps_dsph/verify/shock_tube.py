@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import json
 import os
 import shutil
 from collections.abc import Sequence
@@ -16,7 +15,7 @@ from .. import schemes
 from ..dumps import Frame
 from ..runs import run_deck
 from ..session import repo_root
-from .common import pyplot, save
+from .common import decorate, pyplot, save, write_json
 from .problems import LIU, SOD, T_END, Tube, shock_errors
 from .riemann import State, sample, star_state
 
@@ -55,10 +54,8 @@ def profiles_figure(finals: dict[tuple[str, str], Frame], path: str) -> None:
             ax.plot(frame["x"][order], frame["c_rhoa"][order], ".", ms=3, label=table.label(scheme))
         ax.axvline(T_END * star_state(left, right, 1.4)[1], color="0.7", lw=0.8, ls=":")
         ax.set_xlim(-0.5, 0.5)
-        ax.set_xlabel("x")
-        ax.set_ylabel("ρ")
-        ax.set_title(f"{'Liu & Liu' if tube is LIU else 'Sod'}: {tube.nleft + 80} particles, t = 0.2", fontsize=9)
-        ax.legend(fontsize=8)
+        decorate(ax, "x", "ρ", f"{'Liu & Liu' if tube is LIU else 'Sod'}: {tube.nleft + 80} particles, t = 0.2",
+                 legend=8, grid="", fontsize=9)
     save(fig, path, 110)
 
 
@@ -101,9 +98,7 @@ def run_example(example_dir: str, scales: Sequence[int] = SCALES) -> dict[str, o
                 ratios[f"{tube.problem}_k{k}"] = {q: _ratio(mine, base, q) for q in ("L1_rho", "L1_rho_contact")}
     data: dict[str, object] = {"scales": list(scales), "schemes": list(SCHEMES), "runs": rows,
                                "default_over_sph_summation": ratios}
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), data)
     profiles_figure(finals, os.path.join(example_dir, "profiles.png"))
     return data
 

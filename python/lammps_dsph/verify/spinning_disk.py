@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
-from .common import Variant, deck_path, example_dir, pyplot, save, write_json
+from .common import Variant, deck_path, decorate, example_dir, pyplot, save, write_json
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
 R_DISK = 0.01      # m, the deck's radius
@@ -50,14 +50,11 @@ def run_disk(variant: Variant, n: int = 20, cfl: float = 0.3, turns: float = 0.2
                    history=HISTORY)
     h = run.history
     done = run.completed and "energy_error" in h and len(h["energy_error"]) > 0
-    nan = math.nan
-    e = np.abs(h["energy_error"]) if done else np.array([nan])
-    a = np.abs(h["angmom_error"]) if done else np.array([nan])
+    e, a = (h["energy_error"], h["angmom_error"]) if done else (np.array([math.nan]), np.array([math.nan]))
     return DiskRun(variant=variant.label, n=n, cfl=cfl, turns=turns, completed=done, error=run.error,
                    steps=run.steps, atoms=run.atoms, loop_time_s=round(run.loop_time, 3),
-                   energy_error_max=float(np.max(e)), energy_error_final=float(h["energy_error"][-1]) if done else nan,
-                   angmom_error_max=float(np.max(a)), angmom_error_final=float(h["angmom_error"][-1]) if done else nan,
-                   ), run
+                   energy_error_max=float(np.max(np.abs(e))), energy_error_final=float(e[-1]),
+                   angmom_error_max=float(np.max(np.abs(a))), angmom_error_final=float(a[-1])), run
 
 
 def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
@@ -70,11 +67,8 @@ def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
         turns = h["time"] * V_RIM / R_DISK / (2 * math.pi)
         axes[0].semilogy(turns, np.abs(h["energy_error"]) + 1e-18, label=label)
         axes[1].semilogy(turns, np.abs(h["angmom_error"]) + 1e-18, label=label)
-    axes[0].set_ylabel("|E - E0| / E0")
-    axes[1].set_ylabel("|L - L0| / |L0|")
-    for ax in axes:
-        ax.set_xlabel("revolutions")
-        ax.grid(True, which="both", alpha=0.3)
+    for ax, ylabel in zip(axes, ("|E - E0| / E0", "|L - L0| / |L0|")):
+        decorate(ax, "revolutions", ylabel, grid="both")
     axes[0].legend(fontsize=8)
     fig.suptitle("Free spinning steel disk, R/dx = 20, CFL 0.3")
     fig.tight_layout()

@@ -52,9 +52,6 @@ def _variants(case: str, labels: dict[str, dict[str, str]], common: dict[str, st
             for label, lv in labels.items() for scheme in sm.SCHEMES]
 
 
-# -- oscillating plate and rubber rings: without and with artificial stress
-
-
 HOURGLASS = "hourglass 0.5"
 HOURGLASS_SCHEMES = ("dsph",)
 # epsilon of the artificial stress that keeps the 1 mm rubber rings whole with the
@@ -124,9 +121,6 @@ def rings_metrics(run: Run) -> sm.Metrics:
     return _spacing_metrics(run, out)
 
 
-# -- stiff contrast
-
-
 def stiff_variants(quick: bool) -> list[Variant]:
     if quick:
         common = {"dx": "0.002", "nsx": "5", "nsy": "5", "nwx": "30", "nwy": "15", "every": "1"}
@@ -149,8 +143,6 @@ def stiff_metrics(run: Run) -> sm.Metrics:
     out["acoustic_interface_pressure_Pa"] = zs * zw * 200.0 / (zs + zw)
     return out
 
-
-# -- Whipple shield
 
 WHIPPLE_V = 6700.0
 WHIPPLE_FAILURE = "failure johnson-cook -0.77 1.45 -0.47 0.0 1.6"
@@ -192,8 +184,6 @@ def whipple_metrics(run: Run) -> sm.Metrics:
     return out
 
 
-# -- degenerate configurations
-
 DEGENERATE = ("isolated", "row", "farside", "atrest", "images")
 
 
@@ -209,7 +199,6 @@ def degenerate_metrics(run: Run) -> sm.Metrics:
     return {"all_finite": bool(finite), "max_speed": float(np.max(np.hypot(f["vx"], f["vy"])))}
 
 
-# -- loaded contacts left alone: the two-type stack at rest under 300 MPa, and a steel
 # block resting on an aluminium slab under gravity (10^5 steps, 2D and 3D)
 
 LONG_STEPS = 100000

@@ -4,6 +4,7 @@ series and a time-step series (runs: taylor_runs; figures: taylor_figures).  A f
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import pathlib
 import shutil
@@ -40,13 +41,22 @@ def dt_plan(quick: bool) -> list[tuple[str, str, int]]:
     return [("cu-190", "dsph", 8), ("cu-190", "sph", 8), ("cu-190", "dsph", 12), ("steel-208", "dsph", 12)]
 
 
+DECK_CFL = 0.3   # the deck's default cfl: the resolution run is the time-step series' run at it
+
+
+def dt_factors(quick: bool, case: str, scheme: str, n: int) -> list[float]:
+    """The factors of a time-step series still to run: all but the deck's own where the resolution series has it."""
+    done = any((c, s) == (case, scheme) and n in ns for c, s, ns in plan(quick))
+    return [f for f in timestep.FACTORS if not (done and f == DECK_CFL)]
+
+
 def costs(quick: bool, dt_series: bool = False) -> list[float]:
     """Expected seconds of every run, in order (measured: about 4.5e-4 n^4 s for our
     schemes and 2.9e-3 n^4 s for smd/tlsph at cfl 0.3 / 0.1, inversely with the factor)."""
     rate = {PEER: 2.9e-3}
     out = [rate.get(s, 4.5e-4) * n ** 4 for _, s, ns in plan(quick) for n in ns]
     if dt_series:
-        out += [4.5e-4 * n ** 4 * 0.3 / f for _, _, n in dt_plan(quick) for f in timestep.FACTORS]
+        out += [4.5e-4 * n ** 4 * 0.3 / f for c, s, n in dt_plan(quick) for f in dt_factors(quick, c, s, n)]
     return out
 
 
@@ -115,8 +125,12 @@ def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse:
     for name, scheme, resolutions in plan(quick):
         runs += series(CASES[name], scheme, resolutions, outdir / "taylor-runs", progress, reuse)
     if dt_series:
+        by = {(r.case, r.scheme, r.n): r for r in runs if r.cfl is None}
         for name, scheme, n in dt_plan(quick):
-            runs += series(CASES[name], scheme, (n,), outdir / "taylor-runs", progress, reuse, timestep.FACTORS)
+            factors = dt_factors(quick, name, scheme, n)
+            if DECK_CFL not in factors:
+                runs.append(dataclasses.replace(by[(name, scheme, n)], cfl=DECK_CFL))
+            runs += series(CASES[name], scheme, (n,), outdir / "taylor-runs", progress, reuse, factors)
     elapsed = progress.elapsed() - start
     write_results(runs, outdir / "taylor-results.json", quick, elapsed)
     resolution = [r for r in runs if r.cfl is None]

@@ -4,19 +4,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TypeVar
 
 FACTORS: tuple[float, ...] = (0.3, 0.15, 0.075)
-
-R = TypeVar("R")
-
-
-def run_series(run: Callable[[float], R], factors: Sequence[float] = FACTORS) -> list[tuple[float, R]]:
-    """``run(factor)`` for every factor, largest first (e.g. a run_deck with -var cfl)."""
-    return [(f, run(f)) for f in sorted(factors, reverse=True)]
-
 
 @dataclass
 class Point:
