@@ -239,8 +239,7 @@ def run_example(example_dir: str, resolutions: Sequence[int] = (50, 100, 200),
 
 def convergence_figure(results: Sequence[BarResult], path: str) -> None:
     table = schemes.load()
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
     panels = ((axes[0], "steel", "stress"), (axes[1], "aluminium", "stress"), (axes[2], "steel", "residual"))
     for scheme in dict.fromkeys(r.scheme for r in results):
         for ax, target, what in panels:
@@ -257,7 +256,6 @@ def convergence_figure(results: Sequence[BarResult], path: str) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph bars"""
     run_example(os.path.join(repo_root(), "examples", "bars"))
     print("Figure: examples/bars/convergence.png   Metrics: examples/bars/results.json")
     return 0

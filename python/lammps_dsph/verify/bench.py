@@ -270,8 +270,7 @@ def costs(args: argparse.Namespace, names: Sequence[str]) -> list[float]:
 
 
 def scaling_figure(scaling: Mapping[str, Any], path: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 4))
     for ax, metric, ylabel in ((axes[0], "psteps_per_s", "M particle-steps/s"),
                                (axes[1], "ns_per_pair", "ns per neighbour pair (half list)")):
         for c in SCALING_STYLES:

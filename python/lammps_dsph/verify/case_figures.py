@@ -72,8 +72,7 @@ def summarize(run: Run, dx: float) -> Metrics:
 
 
 def _deformation_panels(runs: Runs, path: str, title: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(runs), figsize=(4.6 * len(runs), 3.2), constrained_layout=True, squeeze=False)
+    fig, axes = pyplot().subplots(1, len(runs), figsize=(4.6 * len(runs), 3.2), constrained_layout=True, squeeze=False)
     for ax, (label, r) in zip(axes[0], runs.items()):
         if not r.completed or r.final is None:
             ax.text(0.5, 0.5, f"{label}\nstopped:\n{r.error[:60]}", ha="center", va="center", transform=ax.transAxes)
@@ -91,8 +90,7 @@ def _deformation_panels(runs: Runs, path: str, title: str) -> None:
 
 
 def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: float = 50.0) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 3.6), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 3.6), constrained_layout=True)
     for label, r in runs.items():
         if "step" in r.history:
             ax.plot(r.history["step"] * dt_ns * 1e-3, r.history[key],
@@ -105,8 +103,7 @@ def case1_figure(runs: Runs, folder: str) -> None:
     runs1400 = {k: v for k, v in runs.items() if "4000" not in k}
     _deformation_panels(runs1400, os.path.join(folder, "deformation.png"),
                         "Steel (blue) onto aluminium (orange) at 140 m/s, step 1400 (t = 70 µs)")
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 3.6), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 3.6), constrained_layout=True)
     for label, r in runs1400.items():
         if r.completed and r.final is not None:
             order = paper_numbering(r.final, 20, 10)
@@ -139,8 +136,7 @@ def stress_strain_deviation(r: Run, material: ShockSolid) -> float:
 
 
 def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 4), constrained_layout=True)
     emin = 0.0
     for label, r in runs.items():
         if "A_exx" in r.history:
@@ -226,8 +222,7 @@ def case4_figure(runs: Runs, folder: str) -> None:
 
 
 def case5_figure(runs: Runs, folder: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
     for label, r in runs.items():
         if "step" not in r.history:
             continue

@@ -157,7 +157,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph case NAME|all"""
     names = list(CASES) if args.name == "all" else [args.name]
     for name in names:
         if name not in CASES:
@@ -170,5 +169,4 @@ def job(args: argparse.Namespace) -> int:
 
 
 def flagship_job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph run (make run)"""
     return flagship(repo_root())

@@ -18,7 +18,6 @@ from ..session import repo_root
 
 
 def example_dir(name: str) -> pathlib.Path:
-    """examples/<name> of the checkout."""
     return pathlib.Path(repo_root()) / "examples" / name
 
 

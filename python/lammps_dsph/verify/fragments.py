@@ -134,7 +134,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The runs with the options of add_arguments (python -m lammps_dsph fragments)."""
     rows: list[RodRun] = []
     for rate in (1e3, 4e3):
         for seed in range(1, args.seeds + 1):
@@ -177,8 +176,7 @@ def job(args: argparse.Namespace) -> int:
 
 
 def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], path: str) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = pyplot().subplots(figsize=(6, 4))
     for rate, colour in ((1e3, "C0"), (4e3, "C1")):
         sizes = np.sort([s for r in rows if r["rate"] == rate for s in r["sizes"][1:-1]])[::-1] * 1e3
         if sizes.size == 0:

@@ -164,9 +164,8 @@ def print_summary(paper: dict[str, dict[str, float]], analogues: dict[str, objec
 
 def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
     """|error| at particle 10 over the (x, y) displacements, one panel per estimate and test."""
-    plt = pyplot()
     xs, ys = sweep.xs, sweep.ys
-    fig, axes = plt.subplots(2, len(ESTIMATES), figsize=(4.0 * len(ESTIMATES), 6.6), constrained_layout=True)
+    fig, axes = pyplot().subplots(2, len(ESTIMATES), figsize=(4.0 * len(ESTIMATES), 6.6), constrained_layout=True)
     extent = (ys[0], ys[-1], xs[0], xs[-1])
     for row, (label, errs) in enumerate((("value, eq (7)", sweep.value_error),
                                          ("derivative, eq (9)", sweep.deriv_error))):
@@ -183,7 +182,6 @@ def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph function-tests"""
     example = os.path.join(repo_root(), "examples", "function-tests")
     run_example(example)
     print(f"Figure: {os.path.join(example, 'function-tests.png')}")

@@ -35,7 +35,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The series with the options of add_arguments (python -m lammps_dsph jc-tension)."""
     runs: list[tuple[str, dict[str, float]]] = []
     for ny in (4, 6, 10):
         runs.append(("resolution", run_bar(ny, 0.3)))

@@ -155,8 +155,6 @@ def measure(profile: Profile, t: float, sol: PistonSolution) -> Metrics:
 
 @dataclass
 class PistonRun:
-    """One run of in.piston and its measurements."""
-
     n: int
     scheme: str
     cfl: float
@@ -280,9 +278,8 @@ def table(runs: Sequence[PistonRun], sol: PistonSolution) -> list[str]:
 def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str = "") -> None:
     """sigma_xx and u against x for each run over the exact profiles, and sigma_xx
     around the two fronts (the precursor) enlarged."""
-    plt = pyplot()
 
-    fig, (ax_s, ax_u, ax_z) = plt.subplots(3, 1, figsize=(8, 10))
+    fig, (ax_s, ax_u, ax_z) = pyplot().subplots(3, 1, figsize=(8, 10))
     done = [(r, r.profile, r.metrics) for r in runs if r.profile is not None and r.metrics is not None]
     for r, prof, _ in done:
         for ax, y in ((ax_s, prof.sigma_xx / 1e6), (ax_u, prof.u), (ax_z, prof.sigma_xx / 1e6)):
@@ -318,7 +315,6 @@ def costs(quick: bool) -> list[float]:
 
 
 def run_series(quick: bool, sol: PistonSolution, progress: Progress) -> dict[str, list[PistonRun]]:
-    """Every run of the plan, by series."""
     series: dict[str, list[PistonRun]] = {}
     for name, specs in plan(quick).items():
         series[name] = []
@@ -362,7 +358,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The check with the options of add_arguments (python -m lammps_dsph piston)."""
     sol = solve(COPPER, U_PISTON)
     if args.exact:
         print(exact_table(sol))

@@ -117,7 +117,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """Rename the reference logs, or (--make) write one (python -m lammps_dsph reference-log)."""
     if args.make:
         print(make_reference(args.make[0], args.make[1], dict(args.var)))
     else:

@@ -349,7 +349,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph report [--quick] [--dt-series] [--only GROUP]"""
     if args.only:
         print(f"Report: {refresh(repo_root(), args.only)}")
     else:

@@ -40,8 +40,7 @@ def run_tube(deck: str, tube: Tube, scheme: str, scale: int,
 def profiles_figure(finals: dict[tuple[str, str], Frame], path: str) -> None:
     """Density at t = 0.2 of the coarsest runs against the exact solution, both tubes."""
     table = schemes.load()
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 2, figsize=(12, 4), constrained_layout=True)
     for ax, tube in zip(axes, (LIU, SOD)):
         left, right = State(*tube.left), State(*tube.right)
         x = np.linspace(-0.5, 0.5, 2001)

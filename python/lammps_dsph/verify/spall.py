@@ -81,7 +81,6 @@ def measure_run(n: int, cfl: float, limit: float = 400e6, criterion: str = "prin
 
 
 def _in_series(run: SpallRun, series: str) -> SpallRun:
-    """The run with its series (the last key)."""
     run["series"] = series
     return run
 
@@ -91,7 +90,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The series with the options of add_arguments (python -m lammps_dsph spall)."""
     work = tempfile.mkdtemp(prefix="spall-")
     rows: list[SpallRun] = []
     for profile in ("flat", "ramp"):
@@ -123,8 +121,7 @@ def job(args: argparse.Namespace) -> int:
 
 
 def _plot(rows: Sequence[SpallRun], path: str) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+    fig, ax = pyplot().subplots(1, 3, figsize=(14, 4))
     for r in rows:
         if r["series"] != "resolution":
             continue

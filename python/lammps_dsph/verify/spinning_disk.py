@@ -58,8 +58,7 @@ def run_disk(variant: Variant, n: int = 20, cfl: float = 0.3, turns: float = 0.2
 
 
 def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 4))
     for label, run in histories:
         h = run.history
         if not run.completed or "time" not in h:

@@ -23,11 +23,7 @@ from .stability_plots import FIGURES, plate_convergence_figure, summary_figure
 
 def costs(quick: bool, names: Sequence[str] | None = None) -> list[float]:
     """Expected seconds of every run of the table, in the order they are run."""
-    out: list[float] = []
-    for name in names or list(CASES):
-        case = CASES[name]
-        out += [case.seconds[0 if quick else 1]] * len(case.variants(quick))
-    return out
+    return [CASES[n].seconds[0 if quick else 1] for n in names or CASES for _ in CASES[n].variants(quick)]
 
 
 def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Progress) -> list[Run]:
@@ -43,11 +39,8 @@ def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Pro
 def evaluate(quick: bool, work: pathlib.Path, progress: Progress,
              names: Sequence[str] | None = None) -> dict[str, list[Row]]:
     """Run the cases; per case the (case, run, table row, case metrics) of each variant."""
-    results = {}
-    for name in names or list(CASES):
-        case = CASES[name]
-        results[name] = [(case, r, sm.table_row(r), case.metrics(r)) for r in run_case(case, quick, work, progress)]
-    return results
+    return {name: [(CASES[name], r, sm.table_row(r), CASES[name].metrics(r))
+                   for r in run_case(CASES[name], quick, work, progress)] for name in names or CASES}
 
 
 def _fmt(value: object, spec: str = ".2e") -> str:
@@ -55,8 +48,6 @@ def _fmt(value: object, spec: str = ".2e") -> str:
         return "–"
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, (int, np.integer)):
-        return str(value)
     if isinstance(value, float):
         return "nan" if not np.isfinite(value) else format(value, spec)
     return str(value)
@@ -72,10 +63,8 @@ def case_note(case: StabilityCase, m: sm.Metrics) -> str:
     spacing = (f"nn spacing {_num(m, 'min_nn_spacing_ratio'):.2f}-{_num(m, 'max_nn_spacing_ratio'):.2f} dx"
                if np.isfinite(_num(m, "min_nn_spacing_ratio")) else "")
     if case.name == "oscillating-plate":
-        parts = []
-        if np.isfinite(_num(m, "period_s")):
-            parts.append(f"period {_num(m, 'period_s'):.4f} s ({100 * _num(m, 'period_rel_error'):+.1f} % vs "
-                         f"{_num(m, 'period_theory_s'):.3f})")
+        parts = [f"period {_num(m, 'period_s'):.4f} s ({100 * _num(m, 'period_rel_error'):+.1f} % vs "
+                 f"{_num(m, 'period_theory_s'):.3f})"] if np.isfinite(_num(m, "period_s")) else []
         return "; ".join(parts + ([spacing] if spacing else []))
     if case.name == "rubber-rings":
         if not spacing:
@@ -84,12 +73,8 @@ def case_note(case: StabilityCase, m: sm.Metrics) -> str:
             spacing += (f"; ring vx {_num(m, 'ring1_velocity_start'):.2f} → "
                         f"{_num(m, 'ring1_velocity_end'):.2f} m/s")
         return spacing
-    key, note = NOTES.get(case.name, ("", _no_note))
+    key, note = NOTES.get(case.name, ("", lambda m: ""))
     return note(m) if key in m else ""
-
-
-def _no_note(m: sm.Metrics) -> str:
-    return ""
 
 
 # the case-specific column of the other cases: (the metric that must be there, the text)
@@ -209,12 +194,6 @@ def work_dir() -> pathlib.Path:
     return pathlib.Path(os.environ.get("DSPH_STABILITY_WORK", "/tmp/dsph-stability"))
 
 
-def write_examples(progress: Progress, names: Sequence[str] | None = None) -> None:
-    """Full profile: each example folder's results.json, figure and reference logs
-    (the caller has planned ``costs(False, names)``)."""
-    write_examples_from(evaluate(False, work_dir(), progress, names))
-
-
 def write_examples_from(results: dict[str, list[Row]]) -> None:
     """Each evaluated case's example folder: results.json, figure and reference logs."""
     for name, items in results.items():
@@ -291,7 +270,7 @@ def job(args: argparse.Namespace) -> int:
         return 0
     if args.examples:
         progress.plan(costs(False, args.case))
-        write_examples(progress, args.case)
+        write_examples_from(evaluate(False, work_dir(), progress, args.case))
         return 0
     out = pathlib.Path(args.out)
     progress.plan(costs(args.quick))

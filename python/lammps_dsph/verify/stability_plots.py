@@ -36,10 +36,9 @@ def _status(run: Run) -> str:
 
 
 def plate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-    plt = pyplot()
     ncol = len(SCHEMES)
     nrow = 1 + (len(runs) + ncol - 1) // ncol
-    fig = plt.figure(figsize=(3.4 * ncol, 2.6 * nrow + 1.0), constrained_layout=True)
+    fig = pyplot().figure(figsize=(3.4 * ncol, 2.6 * nrow + 1.0), constrained_layout=True)
     gs = fig.add_gridspec(nrow, ncol)
     ax = fig.add_subplot(gs[0, :])
     theory = plate_period_theory()
@@ -66,10 +65,9 @@ def plate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
 
 
 def rings_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-    plt = pyplot()
     ncol = len(SCHEMES)
     nsnap = (len(runs) + ncol - 1) // ncol
-    fig = plt.figure(figsize=(3.2 * ncol, 2.6 * (nsnap + 1) + 0.6), constrained_layout=True)
+    fig = pyplot().figure(figsize=(3.2 * ncol, 2.6 * (nsnap + 1) + 0.6), constrained_layout=True)
     gs = fig.add_gridspec(nsnap + 1, ncol)
     vel_ax = fig.add_subplot(gs[nsnap, : ncol // 2])
     err_ax = fig.add_subplot(gs[nsnap, ncol // 2:])
@@ -139,8 +137,7 @@ def whipple_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
 
 
 def degenerate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6.5, 3.6), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6.5, 3.6), constrained_layout=True)
     for r in runs:
         if r.history:
             ax.semilogy(r.history["step"], np.abs(r.history["energy_error"]) + 1e-17, label=title(r))
@@ -154,8 +151,7 @@ def degenerate_figure(runs: Sequence[Run], path: pathlib.Path) -> None:
 def _history_figure(column: str, ylabel: str) -> Callable[[Sequence[Run], pathlib.Path], None]:
     """A history column of every run against the step, on a log scale (the long loads)."""
     def figure(runs: Sequence[Run], path: pathlib.Path) -> None:
-        plt = pyplot()
-        fig, ax = plt.subplots(figsize=(6.5, 3.6), constrained_layout=True)
+        fig, ax = pyplot().subplots(figsize=(6.5, 3.6), constrained_layout=True)
         for r in runs:
             if r.history and column in r.history:
                 ax.semilogy(r.history["step"], np.abs(r.history[column]) + 1e-30, label=title(r))
@@ -172,8 +168,7 @@ FIGURES: dict[str, Callable[[Sequence[Run], pathlib.Path], None]] = {
 
 
 def summary_figure(rows: Sequence[Row], path: pathlib.Path) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(9, 0.22 * len(rows) + 1.5), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(9, 0.22 * len(rows) + 1.5), constrained_layout=True)
     labels, values, colors = [], [], []
     for case, run, row, _ in rows:
         labels.append(f"{case.name}: {title(run)}")
@@ -195,8 +190,7 @@ def plate_convergence_figure(data: Mapping[str, Any], path: pathlib.Path) -> Non
     from .. import schemes
 
     table = schemes.load()
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(5.5, 3.8), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(5.5, 3.8), constrained_layout=True)
     for scheme, rows in data["series"].items():
         pts = [(r["dx_m"] * 1e3, abs(r["period_rel_error"])) for r in rows
                if np.isfinite(r.get("period_rel_error", float("nan")))]

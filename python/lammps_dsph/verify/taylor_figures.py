@@ -29,9 +29,8 @@ def _error(r: tr.TaylorRun, attr: str) -> float:
 
 def work_precision_figure(runs: Sequence[tr.TaylorRun], path: pathlib.Path) -> None:
     """|L_f error| and |D_f error| against wall time, log-log, one line per scheme/peer."""
-    plt = pyplot()
     cases = _experimental_cases(runs)
-    fig, axes = plt.subplots(len(cases) or 1, 2, figsize=(11, 3.8 * max(len(cases), 1)),
+    fig, axes = pyplot().subplots(len(cases) or 1, 2, figsize=(11, 3.8 * max(len(cases), 1)),
                              constrained_layout=True, squeeze=False)
     for row, name in zip(axes, cases):
         for k, (attr, what) in enumerate((("length_error", "L_f"), ("diameter_error", "D_f"))):
@@ -53,8 +52,7 @@ def work_precision_figure(runs: Sequence[tr.TaylorRun], path: pathlib.Path) -> N
 
 def convergence_figure(runs: Sequence[tr.TaylorRun], path: pathlib.Path) -> None:
     """L_f and D_f error (signed, %) against dx, one line per scheme/peer and case."""
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 2, figsize=(11, 4), constrained_layout=True)
     markers = dict(zip(tr.CASES, "osd^"))
     for name in _experimental_cases(runs):
         for scheme in tr.SCHEMES:
@@ -80,8 +78,7 @@ def final_shape_figure(runs: Sequence[tr.TaylorRun], runs_dir: pathlib.Path, pat
     finest = [r for r in finest if (runs_dir / tr.run_folder(r.case, r.scheme, r.n) / "final.dump").exists()]
     if not finest:
         return False
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(finest), figsize=(max(3.0 * len(finest), 6.0), 5.0), constrained_layout=True,
+    fig, axes = pyplot().subplots(1, len(finest), figsize=(max(3.0 * len(finest), 6.0), 5.0), constrained_layout=True,
                              sharey=True, squeeze=False)
     case = tr.CASES["cu-190"]
     assert case.L_exp is not None and case.D_exp is not None

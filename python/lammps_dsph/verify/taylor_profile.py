@@ -180,7 +180,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The comparison with the options of add_arguments (python -m lammps_dsph taylor-profile)."""
     computed, measured, err = compare_dump(args.dump, args.material, args.dx, args.method)
     print(f"L_f computed {err.length_computed_mm:.3f} mm, measured {err.length_measured_mm:.3f} mm")
     print(f"profile error {err.error:.4f}")

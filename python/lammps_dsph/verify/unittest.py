@@ -357,8 +357,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """Check (or with --generate write the references of) the files of add_arguments
-    (python -m lammps_dsph unittest)."""
     status = 0
     for path in map(test_path, args.files):
         if args.generate:
