@@ -14,7 +14,7 @@ import pytest
 from conftest import ROOT
 from lammps_dsph.verify import problems, report
 from lammps_dsph.verify.common import Progress
-from lammps_dsph.verify.machdyn import LABEL as PEER
+from lammps_dsph.verify.problems import PEER
 from lammps_dsph.verify.riemann import State, star_state
 from lammps_dsph.verify.taylor_runs import CASES, load_run, run_folder
 from lammps_dsph.verify.workprecision import Row, slope

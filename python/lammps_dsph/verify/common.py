@@ -79,6 +79,11 @@ def finite(obj: Any) -> Any:
     return obj
 
 
+def fmt(value: float, spec: str) -> str:
+    """A number in a table: formatted, or – if it is not finite."""
+    return format(value, spec) if math.isfinite(value) else "–"
+
+
 def write_json(path: str | pathlib.Path, data: object, indent: int = 1, strict: bool = False) -> None:
     """Write results (strict: NaN as null) with a final newline."""
     text = json.dumps(finite(data) if strict else data, indent=indent, default=_default)

@@ -174,7 +174,6 @@ def job(args: argparse.Namespace) -> int:
     return 0
 
 
-
 def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], path: str) -> None:
     fig, ax = pyplot().subplots(figsize=(6, 4))
     for rate, colour in ((1e3, "C0"), (4e3, "C1")):

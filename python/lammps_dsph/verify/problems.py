@@ -18,8 +18,6 @@ from ..runs import Run, run_deck
 from .bars import L_BAR, BarResult, run_bars
 from .common import Progress
 from .functiontests import ESTIMATES, analogue, paper_sweep
-from .machdyn import LABEL as PEER
-from .machdyn import ULSPH_VON_MISES, run_bars_ulsph, separating_deck
 from .materials import ELASTIC, STEEL, impact_interface
 from .riemann import State, sample, star_state
 from .workprecision import Row, failed_row, timed
@@ -32,6 +30,11 @@ SHOCK_SCHEMES: tuple[str, ...] = ("paper_sph_summation", "paper_sph", "cspm", "d
 ESTIMATE_LABELS = {"sph": "SPH", "cspm": "CSPM", "dsph": "DSPH"}
 
 SECONDS_PER_PARTICLE_STEP = 1.3e-6   # measured on the quick profile: for the time left only
+# LAMMPS's MACHDYN smd/ulsph, the peer of the bars and the separating blocks: the decks *-ulsph take the same
+# options, with compute ``solid`` = smd/ulsph/stress (xx, yy, zz, xy, xz, yz, von Mises); MACHDYN's printf
+# banner is silenced (quiet runs)
+PEER = "smd/ulsph (MACHDYN)"
+ULSPH_STRESS_XX, ULSPH_VON_MISES = 0, 6
 
 
 def label(scheme: str) -> str:
@@ -96,7 +99,9 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
     if peer_root is not None:
         for n in (peer_resolutions or resolutions):
             progress.step(f"bars ({target}) {PEER} n={n}")
-            r, seconds, reps = _timed_bar(partial(run_bars_ulsph, peer_root, n, target=target, tend=tend))
+            peer_deck = os.path.join(peer_root, "examples", "bars", "in.bars-ulsph")
+            r, seconds, reps = _timed_bar(partial(run_bars, peer_deck, n, target=target, scheme=None, tend=tend,
+                                                  stress_column=ULSPH_STRESS_XX, quiet=True))
             rows.append(_bar_row(problem, PEER, r, seconds, reps))
     return rows
 
@@ -199,7 +204,7 @@ def separating_problem(root: str, resolutions: Sequence[int], progress: Progress
     cases: list[tuple[str, str, dict[str, object], bool]] = [
         (label(s), deck, {"scheme": s}, False) for s in SCHEMES]
     if peer:
-        cases.append((PEER, separating_deck(root), {}, True))
+        cases.append((PEER, deck.replace("in.separating-blocks", "in.separating-blocks-ulsph"), {}, True))
     rows = []
     for name, path, var, is_peer in cases:
         for n in resolutions:

@@ -104,20 +104,27 @@ FULL = Profile(bars=(25, 50, 100, 200, 400), bars_peer=(25, 50, 100, 200), separ
                ft_1d=(1, 2, 4, 8, 16), ft_nd=(1, 2, 3, 4, 5), shock=(1, 2, 3, 4, 6), sod=(1, 2, 3, 4, 6))
 
 
-def costs(p: Profile) -> list[float]:
+def costs(p: Profile, groups: Sequence[str] = ("ft", "bars", "blocks", "shock-tubes")) -> list[float]:
     """Expected seconds of every run of the problems, in the order ``problem_rows`` runs them."""
-    return (pb.function_test_costs(p.ft_1d, p.ft_nd) + pb.bar_costs(p.bars, p.bars_peer)
-            + pb.separating_costs(p.separating) + pb.shock_costs(p.shock, pb.LIU) + pb.shock_costs(p.sod, pb.SOD))
+    return ((pb.function_test_costs(p.ft_1d, p.ft_nd) if "ft" in groups else [])
+            + (pb.bar_costs(p.bars, p.bars_peer) if "bars" in groups else [])
+            + (pb.separating_costs(p.separating) if "blocks" in groups else [])
+            + (pb.shock_costs(p.shock, pb.LIU) + pb.shock_costs(p.sod, pb.SOD) if "shock-tubes" in groups else []))
 
 
-def problem_rows(root: str, p: Profile, progress: Progress) -> list[Row]:
-    deck = os.path.join(root, "examples", "bars", "in.bars")
+def problem_rows(root: str, p: Profile, progress: Progress, groups: Sequence[str] = ("ft", "bars", "blocks",
+                                                                                    "shock-tubes")) -> list[Row]:
+    """The rows of the problems of ``groups``, in the report's order."""
     shock_deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
-    rows = pb.function_test_problems(root, p.ft_1d, p.ft_nd, progress)
-    rows += pb.bar_problems(deck, p.bars, progress, peer_root=root, peer_resolutions=p.bars_peer)
-    rows += pb.separating_problem(root, p.separating, progress)
-    rows += pb.shock_problem(shock_deck, p.shock, progress, pb.LIU)
-    rows += pb.shock_problem(shock_deck, p.sod, progress, pb.SOD)
+    rows = pb.function_test_problems(root, p.ft_1d, p.ft_nd, progress) if "ft" in groups else []
+    if "bars" in groups:
+        rows += pb.bar_problems(os.path.join(root, "examples", "bars", "in.bars"), p.bars, progress, peer_root=root,
+                                peer_resolutions=p.bars_peer)
+    if "blocks" in groups:
+        rows += pb.separating_problem(root, p.separating, progress)
+    if "shock-tubes" in groups:
+        rows += pb.shock_problem(shock_deck, p.shock, progress, pb.LIU) + pb.shock_problem(shock_deck, p.sod,
+                                                                                           progress, pb.SOD)
     return rows
 
 
@@ -260,21 +267,6 @@ def main(root: str, quick: bool = False, dt_series: bool = False, folder: str | 
     return write(rows, folder, quick, progress.elapsed(), made, info)
 
 
-def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
-    """The rows of one group of problems (full profile), run again."""
-    if group == "bars":
-        progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
-        deck = os.path.join(root, "examples", "bars", "in.bars")
-        return pb.bar_problems(deck, FULL.bars, progress, peer_root=root, peer_resolutions=FULL.bars_peer)
-    if group == "blocks":
-        progress.plan(pb.separating_costs(FULL.separating))
-        return pb.separating_problem(root, FULL.separating, progress)
-    progress.plan(pb.shock_costs(FULL.shock, pb.LIU) + pb.shock_costs(FULL.sod, pb.SOD))
-    deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
-    return (pb.shock_problem(deck, FULL.shock, progress, pb.LIU)
-            + pb.shock_problem(deck, FULL.sod, progress, pb.SOD))
-
-
 # the groups ``refresh`` can run again: the problems of each (rows of results.json), or
 # for "stability" and "taylor" no problem but the report's section of that title
 REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
@@ -318,7 +310,8 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
         taylor.copy_to_example(Path(folder))
         fresh = []
     else:
-        fresh = _refreshed_rows(root, group, progress)
+        progress.plan(costs(FULL, (group,)))
+        fresh = problem_rows(root, FULL, progress, (group,))
     # read after the runs, so that a refresh of another group in the meantime is kept
     with open(os.path.join(folder, "results.json")) as fh:
         old = json.load(fh)

@@ -119,7 +119,6 @@ def job(args: argparse.Namespace) -> int:
     return 0
 
 
-
 def _plot(rows: Sequence[SpallRun], path: str) -> None:
     fig, ax = pyplot().subplots(1, 3, figsize=(14, 4))
     for r in rows:

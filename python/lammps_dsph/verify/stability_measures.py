@@ -18,6 +18,7 @@ BASE_COLUMNS = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", 
 # the schemes of the table (names of examples/common/in.schemes)
 SCHEMES: tuple[str, ...] = ("sph_contact", "dsph_contact", "dsph_trace", "dsph_mcorr", "dsph")
 
+
 def scheme_label(run: Run) -> str:
     return schemes.load().label(run.scheme)
 
@@ -118,7 +119,6 @@ def closed_rings(frame: Frame, dx: float) -> int:
 def sim_time(run: Run) -> np.ndarray:
     """Simulated time at each history row (the sum of the time steps before it)."""
     return np.cumsum(np.concatenate([[0.0], run.history["dt"][:-1]]))
-
 
 
 def short_error(error: str) -> str:

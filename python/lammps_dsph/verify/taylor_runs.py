@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 from .. import schemes
 from ..runs import run_deck
 from . import taylor_profile
-from .common import Progress, example_dir
+from .common import Progress, example_dir, fmt
 
 L0_MM = 25.4
 D0_MM = 7.62
@@ -199,10 +199,9 @@ def series(case: Shot, scheme: str, resolutions: Sequence[int], workdir: pathlib
     return runs
 
 
-
 def _fmt(value: float, spec: str = ".2f") -> str:
-    return format(value, spec) if math.isfinite(value) else "–"
+    return fmt(value, spec)
 
 
 def _pct(value: float) -> str:
-    return f"{100 * value:+.1f}" if math.isfinite(value) else "–"
+    return fmt(100 * value, "+.1f")

@@ -7,7 +7,10 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
+from .common import fmt
+
 FACTORS: tuple[float, ...] = (0.3, 0.15, 0.075)
+
 
 @dataclass
 class Point:
@@ -48,10 +51,6 @@ class Series:
         return math.log(abs(d1 / d2)) / math.log(ratio)
 
 
-def _g(value: float, spec: str = ".4g") -> str:
-    return format(value, spec) if math.isfinite(value) else "–"
-
-
 def table(series: Sequence[Series], names: Sequence[str]) -> list[str]:
     """Markdown table: one row per run, then one line per series with the orders."""
     head = ["variant", "factor", "steps", "time (s)"]
@@ -63,11 +62,11 @@ def table(series: Sequence[Series], names: Sequence[str]) -> list[str]:
         for p in s.points:
             cells = [s.label, f"{p.factor:g}", str(p.steps), f"{p.seconds:.1f}"]
             for name in names:
-                cells += [_g(s.value(p, name)), _g(s.change(p, name), ".2e")]
+                cells += [fmt(s.value(p, name), ".4g"), fmt(s.change(p, name), ".2e")]
             cells.append("" if p.completed else "FAILED: " + p.error.replace("|", "/")[:120])
             lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
     for s in series:
-        orders = "; ".join(f"{name} {_g(s.order(name), '.2f')}" for name in names)
+        orders = "; ".join(f"{name} {fmt(s.order(name), '.2f')}" for name in names)
         lines.append(f"- {s.label}: observed order in the time step: {orders}.")
     return lines
