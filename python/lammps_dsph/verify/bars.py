@@ -57,7 +57,7 @@ class BarResult(BarMeasures):
         return self.run.completed
 
     @property
-    def wall_time(self) -> float:
+    def time(self) -> float:
         return self.run.time
 
     @property

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import glob
 import os
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,6 +57,11 @@ def _status(run: Run) -> Metrics:
     if not run.completed:
         out["error"] = run.error
     return out
+
+
+def _per_run(runs: Runs, measure: Callable[[Run], Metrics]) -> Metrics:
+    """Each run's status, and for a completed run what ``measure`` gives, by variant label."""
+    return {label: {**_status(r), **(measure(r) if r.completed else {})} for label, r in runs.items()}
 
 
 def summarize(run: Run, dx: float) -> Metrics:
@@ -151,18 +157,11 @@ def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> 
 
 
 def point_a_metrics(runs: Runs, material: ShockSolid, hugoniot: float) -> Metrics:
-    out: Metrics = {}
-    for label, r in runs.items():
-        m = _status(r)
-        if r.completed:
-            m["stress_strain_rms_deviation"] = stress_strain_deviation(r, material)
-            e, _ = _loading(r)
-            m["peak_compressive_strain"] = float(-e[-1])
-            m["peak_compressive_stress_Pa"] = float(-np.min(r.history["A_sxx"]))
-            m["hugoniot_interface_pressure_Pa"] = hugoniot
-            m["striker_com_velocity_end"] = r.last("v_striker")
-        out[label] = m
-    return out
+    return _per_run(runs, lambda r: {
+        "stress_strain_rms_deviation": stress_strain_deviation(r, material),
+        "peak_compressive_strain": float(-_loading(r)[0][-1]),
+        "peak_compressive_stress_Pa": float(-np.min(r.history["A_sxx"])),
+        "hugoniot_interface_pressure_Pa": hugoniot, "striker_com_velocity_end": r.last("v_striker")})
 
 
 def case2_figure(runs: Runs, folder: str) -> None:
@@ -204,16 +203,12 @@ def case3_figure(runs: Runs, folder: str) -> None:
 
 
 def case3_metrics(runs: Runs) -> Metrics:
-    out: Metrics = {}
-    for label, r in runs.items():
-        m = _status(r)
-        if r.completed:
-            after = r.history["step"] * 0.05 >= 40.0    # contact ends at 2L/c_L = 34.6 us (L = 0.1 m)
-            m["striker_residual_velocity"] = r.last("v_striker")
-            m["striker_velocity_after_contact_max_abs"] = float(np.max(np.abs(r.history["v_striker"][after])))
-            m["target_velocity_end"] = r.last("v_target")
-        out[label] = m
-    return out
+    # the contact ends at 2L/c_L = 34.6 us (L = 0.1 m): "after contact" is from 40 us (step 800)
+    return _per_run(runs, lambda r: {
+        "striker_residual_velocity": r.last("v_striker"),
+        "striker_velocity_after_contact_max_abs": float(np.max(np.abs(r.history["v_striker"][
+            r.history["step"] * 0.05 >= 40.0]))),
+        "target_velocity_end": r.last("v_target")})
 
 
 def case4_figure(runs: Runs, folder: str) -> None:
@@ -238,8 +233,7 @@ def case5_figure(runs: Runs, folder: str) -> None:
 
 def case5_metrics(runs: Runs) -> Metrics:
     d, ed = runs["DSPH density (d)"], runs["DSPH density + energy (ed)"]
-    out: Metrics = {label: {"completed": r.completed, "wall_time_s": round(r.wall_time, 3)}
-                    for label, r in runs.items()}
+    out: Metrics = {label: {k: v for k, v in _status(r).items() if k != "error"} for label, r in runs.items()}
     if d.completed and ed.completed and d.final is not None and ed.final is not None:
         for key, name in (("A_e", "energy"), ("A_p", "pressure"), ("A_Y", "yield")):
             a, b = d.history[key], ed.history[key]
@@ -292,11 +286,7 @@ def case7_metrics(runs: Runs) -> Metrics:
     out: Metrics = {}
     for label, r in runs.items():
         s, o = beam_openings(r.out_dir)
-        m: Metrics = {"completed": r.completed, "wall_time_s": round(r.wall_time, 3),
-                      "max_interface_opening_m": float(np.max(o)) if len(o) else float("nan"),
-                      "max_interface_opening_over_dx": float(np.max(o) / DX) if len(o) else float("nan")}
-        if not r.completed:
-            m["error"] = r.error
-            m["stopped_after_step"] = int(s[-1]) if len(s) else 0
-        out[label] = m
+        out[label] = {**_status(r), "max_interface_opening_m": float(np.max(o)) if len(o) else float("nan"),
+                      "max_interface_opening_over_dx": float(np.max(o) / DX) if len(o) else float("nan"),
+                      **({} if r.completed else {"stopped_after_step": int(s[-1]) if len(s) else 0})}
     return out

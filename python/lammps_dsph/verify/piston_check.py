@@ -278,7 +278,6 @@ def table(runs: Sequence[PistonRun], sol: PistonSolution) -> list[str]:
 def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str = "") -> None:
     """sigma_xx and u against x for each run over the exact profiles, and sigma_xx
     around the two fronts (the precursor) enlarged."""
-
     fig, (ax_s, ax_u, ax_z) = pyplot().subplots(3, 1, figsize=(8, 10))
     done = [(r, r.profile, r.metrics) for r in runs if r.profile is not None and r.metrics is not None]
     for r, prof, _ in done:

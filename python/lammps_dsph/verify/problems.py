@@ -5,7 +5,7 @@ beside them; a failed run is a FAILED row."""
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import partial
 
@@ -14,7 +14,7 @@ import numpy as np
 from .. import schemes
 from ..dumps import Frame
 from ..inprocess import Measured, Session, run_inprocess
-from ..runs import Run, run_deck
+from ..runs import run_deck
 from .bars import L_BAR, BarResult, run_bars
 from .common import Progress
 from .functiontests import ESTIMATES, analogue, paper_sweep
@@ -62,19 +62,6 @@ def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int)
                hist, L_BAR / r.n, reps)
 
 
-def _timed_bar(make: Callable[[], BarResult]) -> tuple[BarResult, float, int]:
-    """runs.timed for the bar runs: the first result, the (median) time, the number of runs."""
-    first: list[BarResult] = []
-
-    def one() -> Run:
-        result = make()
-        first.append(result)
-        return result.run
-
-    _, seconds, reps = timed(one)
-    return first[0], seconds, reps
-
-
 def bar_problem_name(striker: str, target: str) -> str:
     """bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel."""
     return f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
@@ -93,15 +80,15 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
     for scheme in SCHEMES:
         for n in resolutions:
             progress.step(f"bars ({striker} onto {target}) {label(scheme)} n={n}")
-            r, seconds, reps = _timed_bar(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend,
-                                                  striker=striker))
+            r, seconds, reps = timed(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend,
+                                             striker=striker))
             rows.append(_bar_row(problem, label(scheme), r, seconds, reps))
     if peer_root is not None:
         for n in (peer_resolutions or resolutions):
             progress.step(f"bars ({target}) {PEER} n={n}")
             peer_deck = os.path.join(peer_root, "examples", "bars", "in.bars-ulsph")
-            r, seconds, reps = _timed_bar(partial(run_bars, peer_deck, n, target=target, scheme=None, tend=tend,
-                                                  stress_column=ULSPH_STRESS_XX, quiet=True))
+            r, seconds, reps = timed(partial(run_bars, peer_deck, n, target=target, scheme=None, tend=tend,
+                                             stress_column=ULSPH_STRESS_XX, quiet=True))
             rows.append(_bar_row(problem, PEER, r, seconds, reps))
     return rows
 

@@ -7,11 +7,10 @@ import os
 import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Protocol, TypeVar
 
 import numpy as np
 
-from ..runs import Run
 from .common import decorate, pyplot, save
 
 FLOOR = 1e-16        # an error of exactly 0 is plotted at this value
@@ -191,7 +190,17 @@ def table(rows: Sequence[Row], spec: Problem) -> list[str]:
     return lines
 
 
-R = TypeVar("R", bound=Run)
+class Timed(Protocol):
+    """What ``timed`` needs of a run: whether it completed and its time (runs.Run, bars.BarResult)."""
+
+    @property
+    def completed(self) -> bool: ...
+
+    @property
+    def time(self) -> float: ...
+
+
+R = TypeVar("R", bound=Timed)
 
 
 def timed(make: Callable[[], R], short: float = SHORT_RUN, repeats: int = REPEATS) -> tuple[R, float, int]:
