@@ -3,7 +3,16 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+
+
+def bisect(f: Callable[[float], float], lo: float, hi: float) -> float:
+    """The root of f on [lo, hi] (f > 0 below it, <= 0 above) by 200 halvings."""
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
 
 
 @dataclass(frozen=True)
@@ -59,27 +68,14 @@ def compression_stress(m: Elastic, rho: float) -> float:
 def shock_velocity_jump(m: Elastic, sigma: float) -> float:
     """|u| behind a compressive shock into m at rest that reaches the stress sigma < 0
     (Rankine-Hugoniot: [sigma] = -rho0 W [u], rho0 W^2 = -[sigma]/[1/rho] rho0)."""
-    lo, hi = m.rho, m.rho * 2.0
-    for _ in range(200):    # the density of the state sigma(rho) = sigma (monotone)
-        mid = 0.5 * (lo + hi)
-        if compression_stress(m, mid) > sigma:
-            lo = mid
-        else:
-            hi = mid
-    rho1 = 0.5 * (lo + hi)
+    rho1 = bisect(lambda rho: compression_stress(m, rho) - sigma, m.rho, 2.0 * m.rho)   # sigma(rho1) = sigma
     return math.sqrt(-sigma * (1.0 / m.rho - 1.0 / rho1))
 
 
 def finite_strain_interface(striker: Elastic, target: Elastic, v: float) -> tuple[float, float]:
     """Exact interface velocity and compressive stress of the deck's model (two shocks, no linearisation)."""
-    lo, hi = 0.0, 10.0 * striker.impedance * v
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if shock_velocity_jump(target, -mid) + shock_velocity_jump(striker, -mid) < v:
-            lo = mid
-        else:
-            hi = mid
-    sigma = 0.5 * (lo + hi)
+    sigma = bisect(lambda s: v - shock_velocity_jump(target, -s) - shock_velocity_jump(striker, -s), 0.0,
+                   10.0 * striker.impedance * v)
     return shock_velocity_jump(target, -sigma), sigma
 
 
@@ -137,12 +133,5 @@ def hugoniot_interface(striker: ShockSolid, target: ShockSolid, v: float) -> tup
         du = v - u
         return striker.rho0 * (striker.c0 + striker.s * du) * du - target.rho0 * (target.c0 + target.s * u) * u
 
-    lo, hi = 0.0, v
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mismatch(mid) > 0:
-            lo = mid
-        else:
-            hi = mid
-    u = 0.5 * (lo + hi)
+    u = bisect(mismatch, 0.0, v)
     return u, target.rho0 * (target.c0 + target.s * u) * u

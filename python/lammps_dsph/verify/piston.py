@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import Callable
 
 import numpy as np
+
+from .materials import bisect
 
 
 @dataclass(frozen=True)
@@ -115,26 +116,13 @@ def hel_state(mat: Material) -> tuple[State, Shock]:
     return state_at(mat, rho_e, u_e), Shock(m=m_e, D=m_e / mat.rho0, W=m_e / mat.rho0)
 
 
-def _bisect(f: Callable[[float], float], lo: float, hi: float, rtol: float = 1e-15) -> float:
-    """Root of an increasing f on [lo, hi] with f(lo) < 0 <= f(hi)."""
-    for _ in range(400):
-        mid = 0.5 * (lo + hi)
-        if f(mid) < 0.0:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= rtol * hi:
-            break
-    return 0.5 * (lo + hi)
-
-
 def _single_shock(mat: Material, u_p: float, rho_lo: float, rho_hi: float) -> State:
     """The state at velocity u_p reached from rest by one shock, rho in (rho_lo, rho_hi]."""
     def du(rho: float) -> float:
         return math.sqrt(normal_stress(mat, rho) * (1.0 / mat.rho0 - 1.0 / rho)) - u_p
     while du(rho_hi) < 0.0:
         rho_hi = mat.rho0 + 2.0 * (rho_hi - mat.rho0)
-    return state_at(mat, _bisect(du, rho_lo, rho_hi), u_p)
+    return state_at(mat, bisect(lambda rho: -du(rho), rho_lo, rho_hi), u_p)
 
 
 def solve(mat: Material = COPPER, u_p: float = U_PISTON) -> PistonSolution:
