@@ -114,8 +114,8 @@ def case1_figure(runs: Runs, folder: str) -> None:
         if r.completed and r.final is not None:
             order = paper_numbering(r.final, 20, 10)
             ax.plot(np.arange(1, 61), 1.0 + r.final["c_solid[20]"][order][:60], ".-", label=label)
-    ax.set_xlabel("steel particle number (paper's Fig. 5 order: 1-10 = column at the interface)")
-    decorate(ax, "", "ρ/ρ₀ at step 1400", legend=8)
+    decorate(ax, "steel particle number (paper's Fig. 5 order: 1-10 = column at the interface)", "ρ/ρ₀ at step 1400",
+             legend=8)
     save(fig, os.path.join(folder, "steel-density.png"), 110)
     _histories(runs, "v_striker", "steel centre-of-mass velocity (m/s)",
                os.path.join(folder, "striker-velocity.png"), "Steel onto aluminium, 140 m/s")
@@ -151,8 +151,8 @@ def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> 
     grid = np.linspace(emin * 1.05 if emin < 0 else -0.01, 0.0, 200)
     ax.plot(-grid * 100, [-material.uniaxial_stress(x) / 1e9 for x in grid], "k--",
             label=f"uniaxial strain, {material.name} (theory)")
-    ax.set_xlabel("compressive strain −ε_xx at point A (%)")
-    decorate(ax, "", "compressive stress −σ_xx (GPa)", title, legend=8, fontsize=10)
+    decorate(ax, "compressive strain −ε_xx at point A (%)", "compressive stress −σ_xx (GPa)", title, legend=8,
+             fontsize=10)
     save(fig, path, 110)
 
 
@@ -264,9 +264,8 @@ def case7_figure(runs: Runs, folder: str) -> None:
     for label, r in runs.items():
         s, o = beam_openings(r.out_dir)
         ax.plot(s * 0.05, o * 1e3, ".-", label=label + ("" if r.completed else " (stopped)"))
-    ax.set_xlabel("time (µs)")
-    ax.set_ylabel("largest interface opening (mm)")
-    decorate(ax, "", "", "Bonded steel/aluminium beam under a couple", legend=7, fontsize=10)
+    decorate(ax, "time (µs)", "largest interface opening (mm)", "Bonded steel/aluminium beam under a couple",
+             legend=7, fontsize=10)
     save(fig, os.path.join(folder, "interface-opening.png"), 110)
     done = {k: v for k, v in runs.items() if v.completed and v.final is not None}
     if not done:

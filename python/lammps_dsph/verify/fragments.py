@@ -15,7 +15,7 @@ import numpy as np
 
 from ..dumps import Frame
 from ..runs import run_deck
-from .common import deck_path, example_dir, pyplot, save, write_json
+from .common import deck_path, decorate, example_dir, pyplot, save, write_json
 from .materials import Elastic
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
@@ -29,36 +29,19 @@ class Rod:
     k: float = 1e19
     m: float = 6.0
 
-    @property
-    def E(self) -> float:
-        return self.material.E
-
-    @property
-    def M(self) -> float:
-        return self.material.M
-
-    @property
-    def c_long(self) -> float:
-        return self.material.c_long
-
-    @property
-    def c_grow(self) -> float:
-        """The default crack speed of the model, 0.4 c_L."""
-        return 0.4 * self.c_long
-
 
 def fractures_per_length_closed(rod: Rod, rate: float) -> float:
     """N of the closed form (no delay)."""
-    m, ra = rod.m, rate * rod.M / rod.E
+    m, ra = rod.m, rate * rod.material.M / rod.material.E
     a = m / (m + 1.0)
     n: float = (a * math.gamma(a) * (rod.k * ra ** m) ** (1.0 / (m + 1.0))
-                * ((m + 1.0) / (2.0 * rod.c_long)) ** a)
+                * ((m + 1.0) / (2.0 * rod.material.c_long)) ** a)
     return n
 
 
 def fractures_per_length(rod: Rod, rate: float, delay: float = 0.0, points: int = 200001) -> float:
     """N = int exp(-Phi) dn by quadrature (with the failure delay tau)."""
-    m, ra, k, c = rod.m, rate * rod.M / rod.E, rod.k, rod.c_long
+    m, ra, k, c = rod.m, rate * rod.material.M / rod.material.E, rod.k, rod.material.c_long
     # the time at which Phi (without delay) is 40: beyond it nothing counts
     t_end = (40.0 * (m + 1.0) / (2.0 * c * k * ra ** m)) ** (1.0 / (m + 1.0)) + delay
     s = np.linspace(0.0, t_end, points)
@@ -118,7 +101,7 @@ def run_rod(rate: float, seed: int = 1, workdir: str | None = None, **variables:
     rod = Rod(k=res.number("k"), m=res.number("m"))
     dx = res.number("dx")
     frag = fragments_of(run.final, dx)
-    delay = res.number("h") / rod.c_grow
+    delay = res.number("h") / (0.4 * rod.material.c_long)   # the model's default crack speed, 0.4 c_L
     n_closed = fractures_per_length_closed(rod, rate)
     n_delay = fractures_per_length(rod, rate, delay)
     return {"rate": rate, "seed": seed, "cfl": res.number("cfl"), "dx": dx, "n": res.integer("n"),
@@ -186,9 +169,8 @@ def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], p
         ax.axvline(s["predicted_size"] * 1e3, color=colour, ls="--")
         ax.axvline(s["predicted_size_delay"] * 1e3, color=colour, ls=":")
     ax.set_xscale("log")
-    ax.set_xlabel("fragment size (mm)")
-    ax.set_ylabel("fraction of fragments larger")
-    ax.set_title("brittle rod: fragments (steps) and predicted mean (--, : with the failure delay)", fontsize=8)
-    ax.legend(fontsize=8)
+    decorate(ax, "fragment size (mm)", "fraction of fragments larger",
+             "brittle rod: fragments (steps) and predicted mean (--, : with the failure delay)", legend=8, grid="",
+             fontsize=8)
     fig.tight_layout()
     save(fig, path)

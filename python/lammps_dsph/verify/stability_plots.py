@@ -196,7 +196,6 @@ def plate_convergence_figure(data: Mapping[str, Any], path: pathlib.Path) -> Non
                if np.isfinite(r.get("period_rel_error", float("nan")))]
         if pts:
             ax.loglog(*zip(*pts), "o-", label=table.label(scheme) if scheme in table else scheme)
-    ax.set_xlabel("particle spacing dx (mm)")
-    ax.set_ylabel(f"|period - {data['period_theory_s']:.4f} s| / theory")
-    decorate(ax, "", "", "Oscillating plate with artificial stress: period error", legend=8, grid="both", fontsize=9)
+    decorate(ax, "particle spacing dx (mm)", f"|period - {data['period_theory_s']:.4f} s| / theory",
+             "Oscillating plate with artificial stress: period error", legend=8, grid="both", fontsize=9)
     save(fig, path)

@@ -44,9 +44,8 @@ def work_precision_figure(runs: Sequence[tr.TaylorRun], path: pathlib.Path) -> N
                           label=tr.label(scheme))
                 for t, e, n in pts:
                     ax.annotate(f"n={n}", (t, 100 * e), fontsize=7, xytext=(3, 3), textcoords="offset points")
-            ax.set_xlabel("wall time (s), 1 rank")
-            ax.set_ylabel(f"|{what} - experiment| (%)")
-            decorate(ax, "", "", f"Taylor bar {name}: work-precision, {what}", legend=7, grid="both", fontsize=9)
+            decorate(ax, "wall time (s), 1 rank", f"|{what} - experiment| (%)",
+                     f"Taylor bar {name}: work-precision, {what}", legend=7, grid="both", fontsize=9)
     save(fig, path)
 
 
@@ -65,9 +64,8 @@ def convergence_figure(runs: Sequence[tr.TaylorRun], path: pathlib.Path) -> None
                         label=f"{name} {tr.label(scheme)}")
     for ax, what in zip(axes, ("L_f", "D_f")):
         ax.axhline(0.0, color="k", lw=0.8)
-        ax.set_xlabel("particle spacing dx (mm)")
-        ax.set_ylabel(f"{what} error vs experiment (%)")
-        decorate(ax, "", "", f"Taylor bar: {what} against resolution", legend=7, fontsize=9)
+        decorate(ax, "particle spacing dx (mm)", f"{what} error vs experiment (%)",
+                 f"Taylor bar: {what} against resolution", legend=7, fontsize=9)
     save(fig, path)
 
 

@@ -95,14 +95,10 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
             axes[0].annotate(str(r.n), (ti, ei), fontsize=7, textcoords="offset points", xytext=(3, 3))
         dx = [_spacing(r) for r in rs]
         axes[1].loglog(dx, e, style, label=f"{scheme} (slope {slope([r.n for r in rs], e, dx):.2f})")
-    axes[0].set_xlabel("run time (s)")
-    axes[1].set_xlabel(spec.spacing_label if spec else "particle spacing")
-    for ax in axes:
-        decorate(ax, "", f"{error.replace('_', ' ')} error", grid="both")
-        if ax.get_legend_handles_labels()[0]:   # no completed run: no legend
-            ax.legend(fontsize=7)
-    axes[0].set_title(f"{problem}: work-precision (labels: resolution)", fontsize=9)
-    axes[1].set_title(f"{problem}: convergence (exact 0 plotted at {FLOOR:g})", fontsize=9)
+    for ax, xlabel, title in ((axes[0], "run time (s)", f"{problem}: work-precision (labels: resolution)"),
+                              (axes[1], spec.spacing_label if spec else "particle spacing",
+                               f"{problem}: convergence (exact 0 plotted at {FLOOR:g})")):
+        decorate(ax, xlabel, f"{error.replace('_', ' ')} error", title, legend=7, grid="both", fontsize=9)
     name = f"{problem}-{error}.png"
     save(fig, os.path.join(folder, name))
     names.append(name)
@@ -113,9 +109,9 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
             finest = max((r for r in hist if r.scheme == scheme), key=lambda r: r.n)
             ax.semilogy(finest.history["t"], np.maximum(finest.history["error"], FLOOR),
                         "--" if scheme in PEERS else "-", label=f"{scheme}, n={finest.n}")
-        ax.set_xlabel(spec.history_xlabel if spec and spec.history_xlabel else "simulated time t / (2L/c_L)")
-        ax.set_ylabel(spec.history_label if spec and spec.history_label else "|striker mean velocity - exact| / v")
-        decorate(ax, "", "", f"{problem}: error against simulated time", legend=7, fontsize=9)
+        decorate(ax, spec.history_xlabel if spec and spec.history_xlabel else "simulated time t / (2L/c_L)",
+                 spec.history_label if spec and spec.history_label else "|striker mean velocity - exact| / v",
+                 f"{problem}: error against simulated time", legend=7, fontsize=9)
         name = f"{problem}-history.png"
         save(fig, os.path.join(folder, name))
         names.append(name)
