@@ -5,7 +5,6 @@ M u'' = -K u, K = G^T diag(V_i C) G; kick-drift-kick is bounded exactly when ome
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,7 +57,8 @@ def lattice_limit(dim: int, h_over_dx: float, nk: int | None = None) -> LatticeL
     b = np.linalg.inv(correction_matrix(w, dxs))
     ks = np.linspace(0.0, np.pi, nk)
     best, kbest = 0.0, np.zeros(dim)
-    for chunk in _chunks(np.array(list(itertools.product(ks, repeat=dim))), 20000):
+    grid = np.array(list(itertools.product(ks, repeat=dim)))
+    for chunk in (grid[start:start + 20000] for start in range(0, len(grid), 20000)):
         s = np.sin(chunk @ dxs.T)                  # (nk, nj)
         g = (s * w[None, :]) @ dxs @ b             # row vector dx^T B (B symmetric)
         norms = np.linalg.norm(g, axis=1)
@@ -67,11 +67,6 @@ def lattice_limit(dim: int, h_over_dx: float, nk: int | None = None) -> LatticeL
             best, kbest = float(norms[i]), chunk[i]
     beta = float(np.abs(kernel_derivative(r, h, dim)).sum())
     return LatticeLimit(dim, h, best * h, tuple(float(v) for v in kbest), beta * h)
-
-
-def _chunks(a: np.ndarray, size: int) -> Iterator[np.ndarray]:
-    for start in range(0, len(a), size):
-        yield a[start:start + size]
 
 
 def elastic_matrix(dim: int, bulk: float, shear: float) -> np.ndarray:

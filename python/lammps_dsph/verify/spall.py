@@ -17,9 +17,6 @@ from ..result_line import ResultLine
 from ..runs import run_deck
 from .common import deck_path, decorate, example_dir, pyplot, save, write_json
 
-D_FLYER = 0.002  # must match examples/spall/in.spall
-
-
 # one run's measurements (measure_run): the keys of the flat or of the ramp flyer
 SpallRun = dict[str, Any]
 
@@ -125,18 +122,16 @@ def _plot(rows: Sequence[SpallRun], path: str) -> None:
         if r["series"] != "resolution":
             continue
         a = np.loadtxt(r["hist"])
-        dt = r["cfl"] * (D_FLYER / r["n"]) / 6148.934279
+        t = a[:, 0] * r["cfl"] / r["n"]    # steps x dt (= cfl dx / c_L, dx = d/n) in d/c_L
         i = 0 if r["profile"] == "flat" else 1
-        ax[i].plot(a[:, 0] * dt * 6148.934279 / D_FLYER, a[:, 1], lw=1, label=f"n {r['n']}")
-        ax[i].plot([r["t_first_failure"]], [np.interp(r["t_first_failure"], a[:, 0] * dt * 6148.934279 / D_FLYER,
-                                                      a[:, 1])], "k.")
+        ax[i].plot(t, a[:, 1], lw=1, label=f"n {r['n']}")
+        ax[i].plot([r["t_first_failure"]], [np.interp(r["t_first_failure"], t, a[:, 1])], "k.")
     ax[0].set_xlim(1.5, 6.0)
-    ax[0].set_title("flat flyer: free face (dots: first failure)", fontsize=9)
     ax[1].set_xlim(1.8, 4.0)
-    ax[1].set_title(f"ramp flyer: free face; du exact = 2 sigma_s/(rho0 c_L) = {rows[0]['du_expected']:.1f} m/s",
-                    fontsize=9)
-    for a in ax[:2]:
-        decorate(a, "t c_L / d", "free-face velocity (m/s)", legend=7, grid="")
+    for a, title in zip(ax[:2], ("flat flyer: free face (dots: first failure)",
+                                 f"ramp flyer: free face; du exact = 2 sigma_s/(rho0 c_L) = "
+                                 f"{rows[0]['du_expected']:.1f} m/s")):
+        decorate(a, "t c_L / d", "free-face velocity (m/s)", title, legend=7, grid="", fontsize=9)
     res = [r for r in rows if r["series"] == "resolution" and r["profile"] == "ramp"]
     ax[2].plot([r["n"] for r in res], [r["sigma_pullback"] / 1e6 for r in res], "o-", label="ramp: rho0 c_L du/2")
     flat = [r for r in rows if r["series"] == "resolution" and r["profile"] == "flat"]
