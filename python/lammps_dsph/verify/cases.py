@@ -88,13 +88,11 @@ def run_variants(case: PaperCase, folder: str, progress: Progress) -> cf.Runs:
     """Every variant of a case, one run at a time, its files in folder/out/<variant>."""
     progress.plan([1.0] * len(case.variants))
     runs: cf.Runs = {}
-    for variant in case.variants:
-        label = variant.label
-        progress.step(f"{case.name}: {label}")
-        run = run_deck(case.deck, variant.deck_variables(),
-                       out_dir=os.path.join(folder, "out", slug(label)), label=label, history=HISTORY_COLUMNS)
+    for v in case.variants:
+        progress.step(f"{case.name}: {v.label}")
+        run = runs[v.label] = run_deck(case.deck, v.deck_variables(), label=v.label, history=HISTORY_COLUMNS,
+                                       out_dir=os.path.join(folder, "out", slug(v.label)))
         progress.note(f"{'ok' if run.completed else 'FAILED (' + run.error + ')'}, {run.wall_time:.1f} s")
-        runs[label] = run
     return runs
 
 
@@ -117,12 +115,12 @@ def run_case(name: str, root: str, progress: Progress | None = None) -> dict[str
     return results
 
 
-def flagship(root: str) -> int:
-    """Case 1 of the paper with SPH and DSPH side by side, and a table of its metrics."""
+def flagship_job(args: argparse.Namespace) -> int:
+    """Case 1 of the paper with SPH and DSPH side by side, and a table of its metrics (make run)."""
     start = time.perf_counter()
     name = "steel-aluminium-140"
     print(CASES[name].title)
-    metrics = run_case(name, root)["metrics"]
+    metrics = run_case(name, repo_root())["metrics"]
     assert isinstance(metrics, dict)
     rows = [("steel centre-of-mass velocity at step 1400 (m/s)", "striker_com_velocity_end", "{:.2f}", 1.0),
             ("aluminium centre-of-mass velocity (m/s)", "target_com_velocity_end", "{:.2f}", 1.0),
@@ -134,11 +132,8 @@ def flagship(root: str) -> int:
     print()
     print(f"{'metric':52s}" + "".join(f"{lab[:24]:>26s}" for lab in labels))
     for title, key, fmt, scale in rows:
-        cells = []
-        for lab in labels:
-            value = metrics[lab].get(key)
-            cells.append(fmt.format(value * scale) if value is not None else
-                         "stopped" if not metrics[lab]["completed"] else "-")
+        cells = [fmt.format(metrics[lab][key] * scale) if metrics[lab].get(key) is not None else
+                 "stopped" if not metrics[lab]["completed"] else "-" for lab in labels]
         print(f"{title:52s}" + "".join(f"{c:>26s}" for c in cells))
     print()
     print("Pictures: " + ", ".join(os.path.join("examples", name, p) for p in
@@ -166,7 +161,3 @@ def job(args: argparse.Namespace) -> int:
         run_case(name, repo_root())
         print(f"  results: examples/{name}/results.json")
     return 0
-
-
-def flagship_job(args: argparse.Namespace) -> int:
-    return flagship(repo_root())
