@@ -14,7 +14,7 @@ import numpy as np
 
 from ..dumps import read_frame
 from ..session import repo_root
-from .common import decorate, save
+from .common import decorate, pyplot, save
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
 
@@ -147,11 +147,7 @@ def compare_dump(dump: str, material: str, dx: float, method: str = "max",
 
 def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, title: str = "") -> None:
     """Computed profiles (steps at their slice radii) over the measured one (points and line)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5.5, 6.5))
+    fig, ax = pyplot().subplots(figsize=(5.5, 6.5))
     zm = np.linspace(0.0, measured.length_mm, 400)
     ax.plot(measured.radius(zm), zm, "k-", lw=1.4, label=measured.label)
     ax.plot(measured.r_mm, measured.z_mm, "ko", ms=4)
@@ -159,14 +155,11 @@ def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, tit
         z = np.concatenate([[0.0], prof.z_mm, [prof.length_mm]])
         r = np.concatenate([[prof.r_mm[0]], prof.r_mm, [prof.r_mm[-1]]])
         ax.plot(r, z, "-", lw=1.1, label=prof.label)
-    decorate(ax, "r (mm)", "z above the impact face (mm)", grid="")
+    decorate(ax, "r (mm)", "z above the impact face (mm)", title, fontsize=9)
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.set_aspect("equal")
-    ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper right")
-    if title:
-        ax.set_title(title, fontsize=9)
     fig.tight_layout()
     save(fig, path, 130)
 

@@ -147,22 +147,15 @@ def diffusion_margin(case: ParticleSet, kappa: float) -> Margin:
 
 
 def diffusion_markdown(margins: Sequence[dict[str, object]]) -> str:
-    lines = ["| set | stress_diffusion κ | criterion step (cfl 1) | stable at | unstable at |",
-             "|---|---|---|---|---|"]
-    for m in margins:
-        lines.append(f"| {m['case']} | {m['kappa']:g} | {m['criterion_dt']:.4g} | {m['stable']:.2f}× | "
-                     f"{m['unstable']:.2f}× |")
+    lines = ["| set | stress_diffusion κ | criterion step (cfl 1) | stable at | unstable at |", "|---|---|---|---|---|"]
+    lines += [f"| {m['case']} | {m['kappa']:g} | {m['criterion_dt']:.4g} | {m['stable']:.2f}× | {m['unstable']:.2f}× |"
+              for m in margins]
     return "\n".join(lines)
 
 
 def lattice_table() -> list[dict[str, float]]:
-    rows = []
-    for dim in (1, 2, 3):
-        for hdx in (1.2, 1.3, 1.5):
-            lim = lattice_limit(dim, hdx)
-            rows.append({"dim": dim, "h_over_dx": hdx, "h_gmax": lim.h_gmax, "cfl_limit": lim.cfl_limit,
-                         "beta_h": lim.beta_h})
-    return rows
+    return [{"dim": dim, "h_over_dx": hdx, "h_gmax": lim.h_gmax, "cfl_limit": lim.cfl_limit, "beta_h": lim.beta_h}
+            for dim in (1, 2, 3) for hdx in (1.2, 1.3, 1.5) for lim in (lattice_limit(dim, hdx),)]
 
 
 def markdown(results: dict[str, object]) -> str:
