@@ -82,8 +82,7 @@ def sample(run: Run) -> Sample | None:
     for name in ("Pair", "Neigh", "Comm", "Modify"):
         m = re.findall(rf"^{name}\s+\|\s+([0-9.eE+-]+)\s+\|\s+([0-9.eE+-]+)\s+\|\s+([0-9.eE+-]+)", run.text, re.M)
         if m:
-            lo, avg, hi = (float(x) for x in m[-1])
-            s.breakdown_s[name] = {"min": lo, "avg": avg, "max": hi}
+            s.breakdown_s[name] = dict(zip(("min", "avg", "max"), map(float, m[-1])))
     m = re.findall(r"Total # of neighbors = (\d+)", run.text)
     if m:
         s.neighbours = int(m[-1])

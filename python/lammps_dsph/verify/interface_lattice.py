@@ -17,7 +17,6 @@ from ..runs import run_deck
 from .common import Variant, deck_path, example_dir, write_json
 
 HISTORY = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U", "time", "vmax")
-NOISE_SPEED = 1.5e-14   # m/s, the largest speed of the deck's velocity create 1e-9 K
 LINEAR_LIMIT = 1e-6     # m/s: the fit ends where the largest speed first reaches it
 
 
@@ -130,15 +129,14 @@ def run_stack(option: Variant, load: Load, perturbation: Perturbation = NOISE, n
                    label=f"{option.label} | {load.name} | {perturbation.name}")
     h = run.history
     found = re.search(r"^STACK dx/cl ([-+0-9.eE]+)", run.text, re.M)
-    nan = math.nan
-    ok = bool(h.get("step") is not None and len(h["step"]) and found)
-    growth = growth_rate(np.asarray(h["time"]), np.asarray(h["vmax"]), float(found.group(1))) \
-        if ok and found else nan
-    return StackRun(option=option.label, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
-                    nsteps=nsteps, completed=run.completed, error=run.error, growth=growth,
-                    vmax_end=float(h["vmax"][-1]) if ok else nan,
-                    vmax_peak=float(np.max(h["vmax"])) if ok else nan,
-                    history={k: [float(x) for x in h[k]] for k in ("step", "vmax")} if ok else {})
+    out = StackRun(option=option.label, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
+                   nsteps=nsteps, completed=run.completed, error=run.error, growth=math.nan, vmax_end=math.nan,
+                   vmax_peak=math.nan)
+    if found and h.get("step") is not None and len(h["step"]):
+        out.growth = growth_rate(np.asarray(h["time"]), np.asarray(h["vmax"]), float(found.group(1)))
+        out.vmax_end, out.vmax_peak = float(h["vmax"][-1]), float(np.max(h["vmax"]))
+        out.history = {k: [float(x) for x in h[k]] for k in ("step", "vmax")}
+    return out
 
 
 def cell(r: StackRun) -> str:

@@ -99,13 +99,13 @@ def run_mode(option: Variant, mode: Mode, strain: float = 1e-3, cfl: float = CFL
     run = run_deck(deck_path("tension-lattice"), variables, label=f"{option.label} {mode.name} strain {strain:g}",
                    history=HISTORY)
     h = run.history
-    done = run.completed and len(h.get("step", [])) > 0
-    nan = math.nan
-    return ModeRun(option=option.label, mode=mode.name, strain=strain, completed=done, error=run.error,
-                   growth=growth_rate(h["step"], h["kinetic"], cfl) if done else nan,
-                   kinetic_early=window_max(h["step"], h["kinetic"], early) if done else nan,
-                   kinetic_late=window_max(h["step"], h["kinetic"], late) if done else nan,
-                   energy_error_max=float(np.max(np.abs(h["energy_error"]))) if done else nan)
+    if not (run.completed and len(h.get("step", [])) > 0):
+        return ModeRun(option.label, mode.name, strain, False, run.error, *[math.nan] * 4)
+    return ModeRun(option=option.label, mode=mode.name, strain=strain, completed=True, error=run.error,
+                   growth=growth_rate(h["step"], h["kinetic"], cfl),
+                   kinetic_early=window_max(h["step"], h["kinetic"], early),
+                   kinetic_late=window_max(h["step"], h["kinetic"], late),
+                   energy_error_max=float(np.max(np.abs(h["energy_error"]))))
 
 
 def markdown(runs: Sequence[ModeRun], strain: float) -> list[str]:
