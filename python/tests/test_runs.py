@@ -1,5 +1,5 @@
 """The run layer (lammps_dsph.runs), the scheme table (examples/common/in.schemes,
-lammps_dsph.schemes) and the time-step series (lammps_dsph.verify.timestep): a run that fails
+lammps_dsph.schemes) and the time-step series (lammps_dsph.verify.taylor): a run that fails
 is a record, never an exception, and LAMMPS and Python read the same table."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import pytest
 from conftest import example
 from lammps_dsph import inprocess, runs, schemes
 from lammps_dsph.session import open_lammps
-from lammps_dsph.verify import timestep, workprecision
+from lammps_dsph.verify import taylor, workprecision
 from lammps_dsph.verify.common import Progress
 
 BARS = example("bars", "in.bars")
@@ -154,13 +154,13 @@ def test_progress_line_and_time_left():
 
 def test_time_step_series_order_of_a_known_error():
     # q(f) = 1 + 0.3 f^2: the changes against the smallest factor and the observed order 2
-    points = [timestep.Point(f, int(10 / f), 1.0, True, "", {"q": 1.0 + 0.3 * f ** 2}) for f in timestep.FACTORS]
-    series = timestep.Series("quadratic", points)
+    points = [taylor.Point(f, int(10 / f), 1.0, True, "", {"q": 1.0 + 0.3 * f ** 2}) for f in taylor.FACTORS]
+    series = taylor.Series("quadratic", points)
     assert series.order("q") == pytest.approx(2.0, rel=1e-12)
     assert series.change(points[0], "q") == pytest.approx(0.3 * (0.3 ** 2 - 0.075 ** 2), rel=1e-12)
-    failed = timestep.Series("failed", [*points[:2], timestep.Point(0.075, 0, 0.0, False, "ERROR: x")])
+    failed = taylor.Series("failed", [*points[:2], taylor.Point(0.075, 0, 0.0, False, "ERROR: x")])
     assert math.isnan(failed.order("q"))
-    text = "\n".join(timestep.table([series, failed], ["q"]))
+    text = "\n".join(taylor.series_table([series, failed], ["q"]))
     assert "| quadratic | 0.3 |" in text and "FAILED: ERROR: x" in text and "order in the time step: q 2.00" in text
 
 

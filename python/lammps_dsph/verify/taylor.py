@@ -8,14 +8,77 @@ import dataclasses
 import math
 import pathlib
 import shutil
-from collections.abc import Sequence
-from dataclasses import asdict
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field
 
-from . import timestep
-from .common import Progress, write_json
+from .common import Progress, fmt, write_json
 from .reflogs import reference_log, reference_log_name
 from .taylor_figures import convergence_figure, final_shape_figure, profile_figure, summary, work_precision_figure
 from .taylor_runs import CASES, D0_MM, L0_MM, PEER, TaylorRun, _fmt, _pct, label, series, taylor_dir
+
+# the time-step series: a variant at several factors (-var cfl) and its table; with the factors halving,
+# order = log2 |q(f1) - q(f2)| / |q(f2) - q(f3)|
+FACTORS: tuple[float, ...] = (0.3, 0.15, 0.075)
+
+
+@dataclass
+class Point:
+    """One run of a series: its factor, steps, time, status and measured quantities."""
+
+    factor: float
+    steps: int
+    seconds: float
+    completed: bool
+    error: str = ""
+    values: Mapping[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class Series:
+    label: str
+    points: list[Point]
+
+    def value(self, point: Point, name: str) -> float:
+        return float(point.values.get(name, math.nan)) if point.completed else math.nan
+
+    def change(self, point: Point, name: str) -> float:
+        """q(factor) - q(smallest factor)."""
+        finest = min(self.points, key=lambda p: p.factor)
+        return self.value(point, name) - self.value(finest, name)
+
+    def order(self, name: str) -> float:
+        """log2 of the ratio of successive changes over the three largest factors (nan
+        if fewer than three completed runs or a change is zero)."""
+        pts = sorted(self.points, key=lambda p: -p.factor)[:3]
+        if len(pts) < 3:
+            return math.nan
+        q = [self.value(p, name) for p in pts]
+        d1, d2 = q[0] - q[1], q[1] - q[2]
+        if not all(math.isfinite(v) for v in (d1, d2)) or d1 == 0.0 or d2 == 0.0:
+            return math.nan
+        ratio = pts[0].factor / pts[1].factor
+        return math.log(abs(d1 / d2)) / math.log(ratio)
+
+
+def series_table(series: Sequence[Series], names: Sequence[str]) -> list[str]:
+    """Markdown table: one row per run, then one line per series with the orders."""
+    head = ["variant", "factor", "steps", "time (s)"]
+    for name in names:
+        head += [name, f"change of {name}"]
+    head.append("note")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in series:
+        for p in s.points:
+            cells = [s.label, f"{p.factor:g}", str(p.steps), f"{p.seconds:.1f}"]
+            for name in names:
+                cells += [fmt(s.value(p, name), ".4g"), fmt(s.change(p, name), ".2e")]
+            cells.append("" if p.completed else "FAILED: " + p.error.replace("|", "/")[:120])
+            lines.append("| " + " | ".join(cells) + " |")
+    lines.append("")
+    for s in series:
+        orders = "; ".join(f"{name} {fmt(s.order(name), '.2f')}" for name in names)
+        lines.append(f"- {s.label}: observed order in the time step: {orders}.")
+    return lines
 
 
 def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
@@ -47,7 +110,7 @@ DECK_CFL = 0.3   # the deck's default cfl: the resolution run is the time-step s
 def dt_factors(quick: bool, case: str, scheme: str, n: int) -> list[float]:
     """The factors of a time-step series still to run: all but the deck's own where the resolution series has it."""
     done = any((c, s) == (case, scheme) and n in ns for c, s, ns in plan(quick))
-    return [f for f in timestep.FACTORS if not (done and f == DECK_CFL)]
+    return [f for f in FACTORS if not (done and f == DECK_CFL)]
 
 
 def costs(quick: bool, dt_series: bool = False) -> list[float]:
@@ -93,12 +156,12 @@ def dt_table(runs: Sequence[TaylorRun]) -> list[str]:
     for (case, scheme, n) in dict.fromkeys((r.case, r.scheme, r.n) for r in runs):
         mine = sorted((r for r in runs if (r.case, r.scheme, r.n) == (case, scheme, n) and r.cfl is not None),
                       key=lambda r: -float(r.cfl or 0.0))
-        rows.append(timestep.Series(
+        rows.append(Series(
             f"{case} {label(scheme)}, n = {n}",
-            [timestep.Point(float(r.cfl or 0.0), r.steps, r.wall_time, r.completed, r.error,
+            [Point(float(r.cfl or 0.0), r.steps, r.wall_time, r.completed, r.error,
                             {"L_f (mm)": r.length, "D_f (mm)": r.diameter, "energy balance": r.energy_balance})
              for r in mine]))
-    return timestep.table(rows, ("L_f (mm)", "D_f (mm)", "energy balance"))
+    return series_table(rows, ("L_f (mm)", "D_f (mm)", "energy balance"))
 
 
 def write_results(runs: Sequence[TaylorRun], path: pathlib.Path, quick: bool, elapsed: float) -> None:
@@ -149,7 +212,7 @@ def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse:
     if dt_series:
         lines += ["### Time-step series", "",
                   "The same shot at the CFL factors "
-                  f"{', '.join(f'{f:g}' for f in timestep.FACTORS)} of fix sph/solid/dt (`-var cfl`; the "
+                  f"{', '.join(f'{f:g}' for f in FACTORS)} of fix sph/solid/dt (`-var cfl`; the "
                   "resolution series above uses 0.3). Change = the value minus that at the smallest factor; "
                   "order = log2 of the ratio of the successive changes (the time-step error's order, if the "
                   "series is in its asymptotic range).", ""]
