@@ -74,10 +74,6 @@ def _astress_variants(case: str, dx: float, tend: str) -> list[Variant]:
     return runs
 
 
-def plate_variants(quick: bool) -> list[Variant]:
-    return _astress_variants("oscillating-plate", 0.004 if quick else 0.002, "0.4")
-
-
 def _frame_spacing(run: Run, dx: float) -> tuple[float, float]:
     frames = run.frames + ([run.final] if run.final is not None else [])
     if not frames:
@@ -103,10 +99,6 @@ def plate_metrics(run: Run) -> sm.Metrics:
         out["period_rel_error"] = (period - theory) / theory if np.isfinite(period) else float("nan")
         out["max_tip_displacement_m"] = float(np.nanmax(np.abs(run.history["ytip"])))
     return _spacing_metrics(run, out)
-
-
-def rings_variants(quick: bool) -> list[Variant]:
-    return _astress_variants("rubber-rings", 0.002 if quick else 0.001, "0.012")
 
 
 def rings_metrics(run: Run) -> sm.Metrics:
@@ -187,10 +179,6 @@ def whipple_metrics(run: Run) -> sm.Metrics:
 DEGENERATE = ("isolated", "row", "farside", "atrest", "images")
 
 
-def degenerate_variants(quick: bool) -> list[Variant]:
-    return _variants("degenerate", {c: {"config": c} for c in DEGENERATE}, {"nsteps": "200", "every": "1"})
-
-
 def degenerate_metrics(run: Run) -> sm.Metrics:
     f = run.final
     if f is None:
@@ -250,16 +238,19 @@ def block_metrics(run: Run) -> sm.Metrics:
 
 
 CASES: dict[str, StabilityCase] = {c.name: c for c in (
-    StabilityCase("oscillating-plate", "Oscillating plate (Gray et al. 2001)", ("ytip",), plate_variants, plate_metrics,
+    StabilityCase("oscillating-plate", "Oscillating plate (Gray et al. 2001)", ("ytip",),
+         lambda quick: _astress_variants("oscillating-plate", 0.004 if quick else 0.002, "0.4"), plate_metrics,
          (3.0, 18.0)),
     StabilityCase("stiff-contrast", "Steel onto water: impedance and density contrast, h/dx, disorder",
          ("v_steel", "y_steel", "p_water_max"), stiff_variants, stiff_metrics, (0.4, 2.0)),
-    StabilityCase("rubber-rings", "Colliding rubber rings (Gray et al. 2001)", ("v_ring1", "v_ring2"), rings_variants,
+    StabilityCase("rubber-rings", "Colliding rubber rings (Gray et al. 2001)", ("v_ring1", "v_ring2"),
+         lambda quick: _astress_variants("rubber-rings", 0.002 if quick else 0.001, "0.012"),
          rings_metrics, (2.5, 11.0)),
     StabilityCase("whipple-shield", "Whipple shield, Al onto Al at 6.7 km/s", ("x_front", "v_projectile"),
          whipple_variants, whipple_metrics, (2.0, 4.0), timeout=1800.0),
-    StabilityCase("degenerate", "Degenerate configurations", (), degenerate_variants, degenerate_metrics, (0.2, 0.2),
-         timeout=120.0),
+    StabilityCase("degenerate", "Degenerate configurations", (),
+         lambda quick: _variants("degenerate", {c: {"config": c} for c in DEGENERATE}, {"nsteps": "200", "every": "1"}),
+         degenerate_metrics, (0.2, 0.2), timeout=120.0),
     StabilityCase("interface-lattice", "A compressed two-type stack at rest (10^5 steps)", ("time", "vmax"),
          stack_variants, stack_metrics, (5.0, 45.0), results="stability.json", energy_conserved=False),
     StabilityCase("resting-block", "Steel block resting on an aluminium slab under gravity (10^5 steps)",
