@@ -62,11 +62,6 @@ def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int)
                hist, L_BAR / r.n, reps)
 
 
-def bar_problem_name(striker: str, target: str) -> str:
-    """bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel."""
-    return f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
-
-
 def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Progress,
                 peer_root: str | None = None, peer_resolutions: Sequence[int] | None = None,
                 striker: str = "steel") -> list[Row]:
@@ -76,7 +71,8 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
         raise ValueError(f"bar_problem: the smd/ulsph deck has a {PEER_STRIKER} striker, not {striker}")
     rows = []
     tend = 1.5 if target == striker else 0.3
-    problem = bar_problem_name(striker, target)
+    # bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel
+    problem = f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
     for scheme in SCHEMES:
         for n in resolutions:
             progress.step(f"bars ({striker} onto {target}) {label(scheme)} n={n}")
@@ -122,12 +118,6 @@ def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer
 SEP_L = 0.02  # block length, m (examples/separating-blocks)
 
 
-def separating_reference_stress(target: str = "aluminium", v: float = 20.0) -> float:
-    """Stress scale of the separating blocks: the interface stress the same blocks would
-    carry if they collided at |v| (1D strain, Z1 Z2 v / (Z1 + Z2))."""
-    return impact_interface(STEEL, ELASTIC[target], v)[1]
-
-
 @dataclass
 class Separation:
     """Largest spurious stresses over the run (relative to the reference stress), the
@@ -145,7 +135,7 @@ def run_separating(deck: str, n: int, variables: Mapping[str, object], peer: boo
     |pressure| over all particles against time; exact answer 0 (and velocities v, 0)."""
     target = str(variables.get("target", "aluminium"))
     v = abs(float(str(variables.get("v", -20.0))))
-    sref = separating_reference_stress(target, v)
+    sref = impact_interface(STEEL, ELASTIC[target], v)[1]   # the stress scale: the blocks colliding at |v|
 
     def measure(session: Session) -> Separation:
         nsteps = int(session.equal("nsteps"))

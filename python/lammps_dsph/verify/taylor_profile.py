@@ -36,15 +36,11 @@ class Profile:
         return np.where((z < 0.0) | (z > self.length_mm), 0.0, r)
 
 
-def measured_csv() -> str:
-    return os.path.join(repo_root(), "examples", "taylor-bar", "measured-profiles.csv")
-
-
 def load_measured(material: str, path: str | None = None) -> Profile:
     """The measured profile of a material ('copper' or 'steel') from the CSV file."""
     z: list[float] = []
     r: list[float] = []
-    with open(path or measured_csv()) as fh:
+    with open(path or os.path.join(repo_root(), "examples", "taylor-bar", "measured-profiles.csv")) as fh:
         rows = csv.DictReader(line for line in fh if not line.startswith("#"))
         for row in rows:
             if row["material"] == material:

@@ -91,10 +91,6 @@ def spacing(n: int) -> float:
     return L0_MM * 1e-3 / round(n * L0_MM / D0_MM)
 
 
-def deck_for(scheme: str) -> pathlib.Path:
-    return taylor_dir() / ("in.taylor-bar-tlsph" if scheme == PEER else "in.taylor-bar")
-
-
 def deck_variables(case: Shot, scheme: str, n: int, cfl: float | None = None) -> dict[str, str]:
     variables = {"material": case.material, "V": f"{case.velocity:g}", "dx": f"{spacing(n):.8g}"}
     if scheme != PEER:
@@ -121,7 +117,8 @@ def run_case(case: Shot, scheme: str, n: int, workdir: pathlib.Path, timeout: fl
              cfl: float | None = None) -> TaylorRun:
     """Run one case with a scheme of the table or the peer 'tlsph' at n particles
     across the diameter; the run's files (log.lammps, final.dump) stay in workdir."""
-    run = run_deck(deck_for(scheme), deck_variables(case, scheme, n, cfl), out_dir=workdir,
+    deck = taylor_dir() / ("in.taylor-bar-tlsph" if scheme == PEER else "in.taylor-bar")
+    run = run_deck(deck, deck_variables(case, scheme, n, cfl), out_dir=workdir,
                    label=f"{case.name} {scheme} n={n}", timeout=timeout)
     out = TaylorRun(case.name, scheme, n, spacing(n) * 1e3, wall_time=run.wall_time, cfl=cfl)
     values = parse_final(run.text)

@@ -126,10 +126,6 @@ def pareto(rows: Sequence[Row], problem: str, error: str) -> list[str]:
     return [s for s in schemes_of(rows, problem) if s in best]
 
 
-def _finest(rows: Sequence[Row], problem: str, error: str) -> dict[str, Row]:
-    return {s: rs[-1] for s, rs in series(rows, problem, error).items()}
-
-
 def problem_summary(rows: Sequence[Row], spec: Problem) -> str:
     """From the numbers, per error: the Pareto-best schemes, the most accurate run at the
     finest resolution, and whether a DSPH variant wins against SPH."""
@@ -144,7 +140,7 @@ def problem_summary(rows: Sequence[Row], spec: Problem) -> str:
 
 def _error_summary(rows: Sequence[Row], spec: Problem, error: str) -> str:
     best = pareto(rows, spec.name, error)
-    fin = _finest(rows, spec.name, error)
+    fin = {s: rs[-1] for s, rs in series(rows, spec.name, error).items()}   # the finest run of each scheme
     if not fin:
         return f"{error.replace('_', ' ')}: no completed run."
     top = min(fin.values(), key=lambda r: r.errors[error])
