@@ -22,14 +22,15 @@ from lammps_dsph.verify.workprecision import Row, slope
 # The tests read one quick report, made once (xdist group "report": one worker), in a
 # smaller profile than `report --quick`: the two coarsest resolutions of the bars, the
 # separating blocks and the function tests (the tests read the smallest), every
-# resolution of the two shock tubes (the tests check each), of the stability table the
-# degenerate configurations only (the stability cases are asserted by test_stability.py and
-# test_interface_lattice.py on their own runs; here the section must render), and the
-# Taylor bar at n = 6 with its time-step series (test_taylor.py and test_plasticity.py
-# assert the Taylor runs).
+# resolution of the two shock tubes (the tests check each) with the schemes the tests read
+# (not CSPM and the contact interface, which no test of the tubes asserts), of the stability
+# table the degenerate configurations only (the stability cases are asserted by
+# test_stability.py and test_interface_lattice.py on their own runs; here the section must
+# render), and the Taylor bar at n = 6 with its time-step series.
 SMALL = report.Profile(bars=(12, 25), bars_peer=(12, 25), separating=(8, 16), ft_1d=(1, 2), ft_nd=(1, 2),
                        shock=report.QUICK.shock, sod=report.QUICK.sod)
 STABILITY_CASES = ("degenerate",)
+SHOCK_SCHEMES = tuple(s for s in problems.SHOCK_SCHEMES if s not in ("cspm", "dsph_contact"))
 TAYLOR_RESOLUTIONS = (6,)
 
 
@@ -48,6 +49,7 @@ def quick(tmp_path_factory):
     lines: list[str] = []
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(report, "QUICK", SMALL)
+        mp.setattr(problems, "SHOCK_SCHEMES", SHOCK_SCHEMES)
         mp.setattr(stability, "CASES", {name: stability.CASES[name] for name in STABILITY_CASES})
         mp.setattr(taylor, "plan", lambda quick: quick_plan)
         path = report.main(ROOT, quick=True, dt_series=True, folder=str(folder),
@@ -79,8 +81,8 @@ def test_quick_report_regenerates(quick):
     # adjoint of their corrected density rate (an atom leaves the box); the default
     # (Riemann interface, corrected forces) completes every run
     failed = {(r.problem, r.scheme) for r in rows if not r.completed}
-    assert rows and failed <= {("shock-tube", "SPH (paper)"), ("sod", "SPH (paper)"), ("sod", "CSPM"),
-                               ("sod", "DSPH (paper interface)"), ("sod", "DSPH (contact interface)")}, failed
+    assert rows and failed <= {("shock-tube", "SPH (paper)"), ("sod", "SPH (paper)"),
+                               ("sod", "DSPH (paper interface)")}, failed
     for name in ("bars-steel", "separating-blocks", "shock-tube", "sod", "function-tests-3d"):
         assert f"## {name}" in text and "Pareto-best" in text
     assert "## Stability" in text and "## Taylor bar (3D, experiment)" in text and "FAILED\n" not in text
