@@ -11,9 +11,22 @@ import numpy as np
 import pytest
 
 from lammps_dsph.verify.piston import COPPER, acoustic
-from lammps_dsph.verify.rz_exact import (J01, J11, J1P1, ElasticCylinder, bessel_j, breathing_mode, breathing_root,
-                                         frequency_residual, held_density, homologous_density, homologous_rate,
-                                         midpoint_density, midpoint_homologous_density, piston_plateau)
+from lammps_dsph.verify.rz_exact import (
+    J01,
+    J1P1,
+    J11,
+    ElasticCylinder,
+    bessel_j,
+    breathing_mode,
+    breathing_root,
+    frequency_residual,
+    held_density,
+    homologous_density,
+    homologous_rate,
+    midpoint_density,
+    midpoint_homologous_density,
+    piston_plateau,
+)
 
 pytestmark = pytest.mark.quick
 

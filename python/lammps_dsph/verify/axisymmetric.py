@@ -18,7 +18,7 @@ import numpy as np
 
 from ..runs import Run, run_deck
 from ..session import repo_root
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save
 from .rz_exact import ElasticCylinder, breathing_mode, midpoint_homologous_density
 from .taylor_profile import load_measured, profile_error, simulated_profile
 from .taylor_runs import spacing

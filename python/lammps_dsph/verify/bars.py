@@ -1,13 +1,8 @@
-"""Elastic bars in 1D strain (examples/bars): measured against the exact answers.
-
-The deck is run in process (runs.run_inprocess): the striker and target mean velocities
-are sampled during the run, and the interface stress and velocity at t = T/4, T = 2L/c_L.
-"""
+"""Elastic bars in 1D strain (examples/bars), run in process against the exact answers at t = T/4, T = 2L/c_L."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -19,12 +14,10 @@ from .. import schemes
 from ..inprocess import Session, run_inprocess
 from ..runs import Run
 from ..session import repo_root
+from .common import decorate, pyplot, save, write_json
 from .materials import ELASTIC, finite_strain_interface, impact_interface
-from .plots import decorate, pyplot, save
 
 L_BAR = 0.05  # bar length, m (examples/bars/in.bars)
-
-
 NAN = math.nan
 
 
@@ -64,8 +57,7 @@ class BarResult(BarMeasures):
         return self.run.completed
 
     @property
-    def wall_time(self) -> float:
-        """The run's time (runs.Run.time: LAMMPS's loop time)."""
+    def time(self) -> float:
         return self.run.time
 
     @property
@@ -84,7 +76,7 @@ class BarResult(BarMeasures):
 
 
 def _total_energy(session: Session) -> float:
-    """K + sum m e of compute sph/solid/conservation (element 6), at the end of a step."""
+    """K + sum m e of compute sph/solid/conservation (element 6)."""
     from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
 
     return float(session.lmp.extract_compute("bars_energy", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)[5])
@@ -98,9 +90,7 @@ def column_errors(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, ke
 
 
 def zone_column_l1(x: np.ndarray, stress: np.ndarray, dx: float, exact: float, half_width: float) -> float:
-    """The mean over the particle columns inside |x| < half_width of |mean stress of the
-    column / exact - 1|: the zone's error without the cancellation of errors of opposite
-    sign that its mean stress allows."""
+    """Mean over the columns in |x| < half_width of |column mean stress / exact - 1| (no cancellation)."""
     return float(np.mean(np.abs(list(column_errors(x, stress, dx, exact, np.abs(x) < half_width).values()))))
 
 
@@ -114,16 +104,13 @@ def _interface_stress(x: np.ndarray, types: np.ndarray, sigma_xx: np.ndarray, dx
 
 def _plateau_error(hist: dict[str, list[float]], exact_stress: float,
                    window: tuple[float, float] = (0.15, 0.85)) -> float:
-    """The largest |interface stress / exact - 1| of the samples between window[0] and
-    window[1] of the contact time (nan if none): a contact that breaks up or rattles
-    loses its plateau."""
+    """Largest |interface stress / exact - 1| of the samples in the window of the contact time (nan if none)."""
     errs = [abs(s / exact_stress - 1.0) for t, s in zip(hist["t"], hist["interface_stress"])
             if window[0] <= t <= window[1]]
     return max(errs) if errs else NAN
 
 
 def contact_time(striker: str) -> float:
-    """T = 2L/c_L of the striker: the contact time of identical bars."""
     return 2.0 * L_BAR / ELASTIC[striker].c_long
 
 
@@ -180,12 +167,8 @@ def _measure(session: Session, stress_column: int, samples: int, exact_stress: f
 def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsph", v: float = 20.0,
              tend: float = 1.5, rows: int = 4, samples: int = 30, variables: Mapping[str, object] | None = None,
              dim: int = 2, stress_column: int = 1, quiet: bool = False, striker: str = "steel") -> BarResult:
-    """Run the bar impact of ``deck`` with a named scheme (examples/common/in.schemes;
-    None: a deck without sph/solid, the MACHDYN peer).
-
-    ``variables``: more deck variables (pairx, visc, cfl, ...).  ``stress_column`` is the
-    0-based column of sigma_xx in the deck's per-atom compute ``solid`` (1 for compute
-    sph/solid/atom; 0 for compute smd/ulsph/stress of the MACHDYN peer deck)."""
+    """The bar impact of ``deck`` with a named scheme (None: the MACHDYN peer deck); ``stress_column``: the
+    0-based column of sigma_xx in the deck's compute ``solid`` (1 for sph/solid/atom, 0 for smd/ulsph/stress)."""
     # the exact answer of the deck's own model (linear EOS in rho, hypoelastic deviator):
     # two shocks; the acoustic answer is its linearisation, 7e-4 (steel) and 8e-4
     # (aluminium) below it at 20 m/s, the size of the errors measured at n = 400
@@ -208,11 +191,8 @@ def run_bars(deck: str, n: int, target: str = "steel", scheme: str | None = "dsp
 
 def interface_columns(deck: str, n: int, target: str = "aluminium", scheme: str = "dsph", v: float = 20.0,
                       columns: int = 2) -> dict[int, float]:
-    """The stress near the interface, column by column: at t = T/4 the mean -sigma_xx of
-    each particle column within ``columns`` spacings of the interface (keys -columns ...
-    columns - 1: the column [k dx, (k + 1) dx)), relative to the exact (finite-strain)
-    interface stress, minus 1.  A scheme whose interface treatment is one-sided shows
-    here what the zone mean of run_bars averages away."""
+    """At t = T/4, the mean -sigma_xx of each column [k dx, (k + 1) dx) within ``columns`` spacings of the
+    interface relative to the exact interface stress, minus 1: what the zone mean of run_bars averages away."""
     sigma_star = finite_strain_interface(ELASTIC["steel"], ELASTIC[target], v)[1]
 
     def measure(session: Session) -> dict[int, float]:
@@ -252,35 +232,30 @@ def run_example(example_dir: str, resolutions: Sequence[int] = (50, 100, 200),
                           f"{r.run.time:5.1f} s" + ("" if r.completed else f"  STOPPED: {r.run.error}"), flush=True)
     data: dict[str, object] = {"resolutions": list(resolutions), "schemes": list(BAR_SCHEMES),
                                "runs": [dict(r.summary(), variant=table.label(r.scheme)) for r in results]}
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), data)
     convergence_figure(results, os.path.join(example_dir, "convergence.png"))
     return data
 
 
 def convergence_figure(results: Sequence[BarResult], path: str) -> None:
     table = schemes.load()
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
     panels = ((axes[0], "steel", "stress"), (axes[1], "aluminium", "stress"), (axes[2], "steel", "residual"))
     for scheme in dict.fromkeys(r.scheme for r in results):
         for ax, target, what in panels:
             mine = [r for r in results if r.scheme == scheme and r.target == target]
             y = [r.stress_error if what == "stress" else abs(r.striker_residual) / r.v for r in mine]
             ax.loglog([r.n for r in mine], [max(v, 1e-6) for v in y], "o-", label=table.label(scheme))
-    axes[0].set_title("identical steel bars: interface stress error", fontsize=9)
-    axes[1].set_title("steel onto aluminium: interface stress error", fontsize=9)
-    axes[2].set_title("identical bars: |striker residual| / v (exact 0)", fontsize=9)
-    for ax in axes:
-        decorate(ax, "particles per bar", grid="both")
+    for ax, title in zip(axes, ("identical steel bars: interface stress error",
+                                "steel onto aluminium: interface stress error",
+                                "identical bars: |striker residual| / v (exact 0)")):
+        decorate(ax, "particles per bar", title=title, grid="both", fontsize=9)
     axes[0].set_ylabel("relative error")
     axes[2].legend(fontsize=7)
     save(fig, path, 110)
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph bars"""
     run_example(os.path.join(repo_root(), "examples", "bars"))
     print("Figure: examples/bars/convergence.png   Metrics: examples/bars/results.json")
     return 0

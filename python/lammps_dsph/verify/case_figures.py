@@ -5,14 +5,15 @@ from __future__ import annotations
 
 import glob
 import os
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..dumps import Array, Frame, read_dump
 from ..runs import Run
+from .common import decorate, pyplot, save
 from .materials import AL_6061, SHOCK, STEEL_4340, ShockSolid, hugoniot_interface
-from .plots import decorate, pyplot, save
 
 DX = 0.005
 Runs = dict[str, Run]
@@ -21,9 +22,6 @@ Metrics = dict[str, object]
 
 def hugoniot_pressure(striker: ShockSolid, target: ShockSolid, v: float) -> float:
     return float(hugoniot_interface(striker, target, v)[1])
-
-
-# ---------------------------------------------------------------- measures of the two-block scene
 
 
 def steel_first_column(final: Frame, dx: float) -> Array:
@@ -61,6 +59,11 @@ def _status(run: Run) -> Metrics:
     return out
 
 
+def _per_run(runs: Runs, measure: Callable[[Run], Metrics]) -> Metrics:
+    """Each run's status, and for a completed run what ``measure`` gives, by variant label."""
+    return {label: {**_status(r), **(measure(r) if r.completed else {})} for label, r in runs.items()}
+
+
 def summarize(run: Run, dx: float) -> Metrics:
     out = _status(run)
     if not run.completed or run.final is None:
@@ -74,12 +77,8 @@ def summarize(run: Run, dx: float) -> Metrics:
     return out
 
 
-# ---------------------------------------------------------------- figures shared by the cases
-
-
 def _deformation_panels(runs: Runs, path: str, title: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(runs), figsize=(4.6 * len(runs), 3.2), constrained_layout=True, squeeze=False)
+    fig, axes = pyplot().subplots(1, len(runs), figsize=(4.6 * len(runs), 3.2), constrained_layout=True, squeeze=False)
     for ax, (label, r) in zip(axes[0], runs.items()):
         if not r.completed or r.final is None:
             ax.text(0.5, 0.5, f"{label}\nstopped:\n{r.error[:60]}", ha="center", va="center", transform=ax.transAxes)
@@ -97,8 +96,7 @@ def _deformation_panels(runs: Runs, path: str, title: str) -> None:
 
 
 def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: float = 50.0) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 3.6), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 3.6), constrained_layout=True)
     for label, r in runs.items():
         if "step" in r.history:
             ax.plot(r.history["step"] * dt_ns * 1e-3, r.history[key],
@@ -107,21 +105,17 @@ def _histories(runs: Runs, key: str, ylabel: str, path: str, title: str, dt_ns: 
     save(fig, path, 110)
 
 
-# ---------------------------------------------------------------- case 1
-
-
 def case1_figure(runs: Runs, folder: str) -> None:
     runs1400 = {k: v for k, v in runs.items() if "4000" not in k}
     _deformation_panels(runs1400, os.path.join(folder, "deformation.png"),
                         "Steel (blue) onto aluminium (orange) at 140 m/s, step 1400 (t = 70 µs)")
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 3.6), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 3.6), constrained_layout=True)
     for label, r in runs1400.items():
         if r.completed and r.final is not None:
             order = paper_numbering(r.final, 20, 10)
             ax.plot(np.arange(1, 61), 1.0 + r.final["c_solid[20]"][order][:60], ".-", label=label)
-    ax.set_xlabel("steel particle number (paper's Fig. 5 order: 1-10 = column at the interface)")
-    decorate(ax, "", "ρ/ρ₀ at step 1400", legend=8)
+    decorate(ax, "steel particle number (paper's Fig. 5 order: 1-10 = column at the interface)", "ρ/ρ₀ at step 1400",
+             legend=8)
     save(fig, os.path.join(folder, "steel-density.png"), 110)
     _histories(runs, "v_striker", "steel centre-of-mass velocity (m/s)",
                os.path.join(folder, "striker-velocity.png"), "Steel onto aluminium, 140 m/s")
@@ -129,9 +123,6 @@ def case1_figure(runs: Runs, folder: str) -> None:
 
 def case1_metrics(runs: Runs) -> Metrics:
     return {label: summarize(r, DX) for label, r in runs.items()}
-
-
-# ---------------------------------------------------------------- cases 2 and 6: point A
 
 
 def _loading(r: Run) -> tuple[Array, Array]:
@@ -151,8 +142,7 @@ def stress_strain_deviation(r: Run, material: ShockSolid) -> float:
 
 
 def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(6, 4), constrained_layout=True)
     emin = 0.0
     for label, r in runs.items():
         if "A_exx" in r.history:
@@ -161,24 +151,17 @@ def _point_a_figure(runs: Runs, material: ShockSolid, path: str, title: str) -> 
     grid = np.linspace(emin * 1.05 if emin < 0 else -0.01, 0.0, 200)
     ax.plot(-grid * 100, [-material.uniaxial_stress(x) / 1e9 for x in grid], "k--",
             label=f"uniaxial strain, {material.name} (theory)")
-    ax.set_xlabel("compressive strain −ε_xx at point A (%)")
-    decorate(ax, "", "compressive stress −σ_xx (GPa)", title, legend=8, fontsize=10)
+    decorate(ax, "compressive strain −ε_xx at point A (%)", "compressive stress −σ_xx (GPa)", title, legend=8,
+             fontsize=10)
     save(fig, path, 110)
 
 
 def point_a_metrics(runs: Runs, material: ShockSolid, hugoniot: float) -> Metrics:
-    out: Metrics = {}
-    for label, r in runs.items():
-        m = _status(r)
-        if r.completed:
-            m["stress_strain_rms_deviation"] = stress_strain_deviation(r, material)
-            e, _ = _loading(r)
-            m["peak_compressive_strain"] = float(-e[-1])
-            m["peak_compressive_stress_Pa"] = float(-np.min(r.history["A_sxx"]))
-            m["hugoniot_interface_pressure_Pa"] = hugoniot
-            m["striker_com_velocity_end"] = r.last("v_striker")
-        out[label] = m
-    return out
+    return _per_run(runs, lambda r: {
+        "stress_strain_rms_deviation": stress_strain_deviation(r, material),
+        "peak_compressive_strain": float(-_loading(r)[0][-1]),
+        "peak_compressive_stress_Pa": float(-np.min(r.history["A_sxx"])),
+        "hugoniot_interface_pressure_Pa": hugoniot, "striker_com_velocity_end": r.last("v_striker")})
 
 
 def case2_figure(runs: Runs, folder: str) -> None:
@@ -213,9 +196,6 @@ def case6_metrics(runs: Runs) -> Metrics:
     return out
 
 
-# ---------------------------------------------------------------- case 3
-
-
 def case3_figure(runs: Runs, folder: str) -> None:
     _histories(runs, "v_striker", "striker centre-of-mass velocity (m/s)",
                os.path.join(folder, "striker-velocity.png"),
@@ -223,19 +203,12 @@ def case3_figure(runs: Runs, folder: str) -> None:
 
 
 def case3_metrics(runs: Runs) -> Metrics:
-    out: Metrics = {}
-    for label, r in runs.items():
-        m = _status(r)
-        if r.completed:
-            after = r.history["step"] * 0.05 >= 40.0    # contact ends at 2L/c_L = 34.6 us (L = 0.1 m)
-            m["striker_residual_velocity"] = r.last("v_striker")
-            m["striker_velocity_after_contact_max_abs"] = float(np.max(np.abs(r.history["v_striker"][after])))
-            m["target_velocity_end"] = r.last("v_target")
-        out[label] = m
-    return out
-
-
-# ---------------------------------------------------------------- case 4
+    # the contact ends at 2L/c_L = 34.6 us (L = 0.1 m): "after contact" is from 40 us (step 800)
+    return _per_run(runs, lambda r: {
+        "striker_residual_velocity": r.last("v_striker"),
+        "striker_velocity_after_contact_max_abs": float(np.max(np.abs(r.history["v_striker"][
+            r.history["step"] * 0.05 >= 40.0]))),
+        "target_velocity_end": r.last("v_target")})
 
 
 def case4_figure(runs: Runs, folder: str) -> None:
@@ -243,12 +216,8 @@ def case4_figure(runs: Runs, folder: str) -> None:
                         "Summation density, steel onto aluminium at 140 m/s, step 1400")
 
 
-# ---------------------------------------------------------------- case 5
-
-
 def case5_figure(runs: Runs, folder: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
+    fig, axes = pyplot().subplots(1, 3, figsize=(14, 3.8), constrained_layout=True)
     for label, r in runs.items():
         if "step" not in r.history:
             continue
@@ -264,8 +233,7 @@ def case5_figure(runs: Runs, folder: str) -> None:
 
 def case5_metrics(runs: Runs) -> Metrics:
     d, ed = runs["DSPH density (d)"], runs["DSPH density + energy (ed)"]
-    out: Metrics = {label: {"completed": r.completed, "wall_time_s": round(r.wall_time, 3)}
-                    for label, r in runs.items()}
+    out: Metrics = {label: {k: v for k, v in _status(r).items() if k != "error"} for label, r in runs.items()}
     if d.completed and ed.completed and d.final is not None and ed.final is not None:
         for key, name in (("A_e", "energy"), ("A_p", "pressure"), ("A_Y", "yield")):
             a, b = d.history[key], ed.history[key]
@@ -273,9 +241,6 @@ def case5_metrics(runs: Runs) -> Metrics:
         dxy = np.hypot(d.final["x"] - ed.final["x"], d.final["y"] - ed.final["y"])
         out["final_position_max_difference_over_dx"] = float(np.max(dxy) / DX)
     return out
-
-
-# ---------------------------------------------------------------- case 7
 
 
 def beam_openings(out_dir: str, nx: int = 40) -> tuple[Array, Array]:
@@ -299,9 +264,8 @@ def case7_figure(runs: Runs, folder: str) -> None:
     for label, r in runs.items():
         s, o = beam_openings(r.out_dir)
         ax.plot(s * 0.05, o * 1e3, ".-", label=label + ("" if r.completed else " (stopped)"))
-    ax.set_xlabel("time (µs)")
-    ax.set_ylabel("largest interface opening (mm)")
-    decorate(ax, "", "", "Bonded steel/aluminium beam under a couple", legend=7, fontsize=10)
+    decorate(ax, "time (µs)", "largest interface opening (mm)", "Bonded steel/aluminium beam under a couple",
+             legend=7, fontsize=10)
     save(fig, os.path.join(folder, "interface-opening.png"), 110)
     done = {k: v for k, v in runs.items() if v.completed and v.final is not None}
     if not done:
@@ -321,11 +285,7 @@ def case7_metrics(runs: Runs) -> Metrics:
     out: Metrics = {}
     for label, r in runs.items():
         s, o = beam_openings(r.out_dir)
-        m: Metrics = {"completed": r.completed, "wall_time_s": round(r.wall_time, 3),
-                      "max_interface_opening_m": float(np.max(o)) if len(o) else float("nan"),
-                      "max_interface_opening_over_dx": float(np.max(o) / DX) if len(o) else float("nan")}
-        if not r.completed:
-            m["error"] = r.error
-            m["stopped_after_step"] = int(s[-1]) if len(s) else 0
-        out[label] = m
+        out[label] = {**_status(r), "max_interface_opening_m": float(np.max(o)) if len(o) else float("nan"),
+                      "max_interface_opening_over_dx": float(np.max(o) / DX) if len(o) else float("nan"),
+                      **({} if r.completed else {"stopped_after_step": int(s[-1]) if len(s) else 0})}
     return out

@@ -1,12 +1,5 @@
-"""Dynamic fragmentation of a brittle rod (examples/brittle-rod): the fragments of a run
-against the mean fragment size that Grady's (1981) survival statistics predict for the
-flaws of the failure model (the derivation: examples/brittle-rod/README.md).  With the
-failure delay tau (the time a particle takes to fail) by quadrature; without it in
-closed form, N = m/(m+1) Gamma(m/(m+1)) (k r_a^m)^(1/(m+1)) ((m+1)/(2 c_L))^(m/(m+1))
-fractures per length, so that the size falls as r^(-m/(m+1)).
-
-    python -m lammps_dsph fragments [--out examples/brittle-rod]
-"""
+"""A brittle rod's fragments (examples/brittle-rod) against Grady's (1981) mean fragment size for the flaws
+of the failure model, in closed form and with the failure delay by quadrature (examples/brittle-rod/README.md)."""
 
 from __future__ import annotations
 
@@ -22,9 +15,8 @@ import numpy as np
 
 from ..dumps import Frame
 from ..runs import run_deck
-from .common import deck_path, example_dir, write_json
+from .common import deck_path, decorate, example_dir, pyplot, save, write_json
 from .materials import Elastic
-from .plots import pyplot, save
 
 GLASS = Elastic("glass", rho=2500.0, E=70e9, nu=0.22)
 
@@ -37,36 +29,19 @@ class Rod:
     k: float = 1e19
     m: float = 6.0
 
-    @property
-    def E(self) -> float:
-        return self.material.E
-
-    @property
-    def M(self) -> float:
-        return self.material.M
-
-    @property
-    def c_long(self) -> float:
-        return self.material.c_long
-
-    @property
-    def c_grow(self) -> float:
-        """The default crack speed of the model, 0.4 c_L."""
-        return 0.4 * self.c_long
-
 
 def fractures_per_length_closed(rod: Rod, rate: float) -> float:
     """N of the closed form (no delay)."""
-    m, ra = rod.m, rate * rod.M / rod.E
+    m, ra = rod.m, rate * rod.material.M / rod.material.E
     a = m / (m + 1.0)
     n: float = (a * math.gamma(a) * (rod.k * ra ** m) ** (1.0 / (m + 1.0))
-                * ((m + 1.0) / (2.0 * rod.c_long)) ** a)
+                * ((m + 1.0) / (2.0 * rod.material.c_long)) ** a)
     return n
 
 
 def fractures_per_length(rod: Rod, rate: float, delay: float = 0.0, points: int = 200001) -> float:
     """N = int exp(-Phi) dn by quadrature (with the failure delay tau)."""
-    m, ra, k, c = rod.m, rate * rod.M / rod.E, rod.k, rod.c_long
+    m, ra, k, c = rod.m, rate * rod.material.M / rod.material.E, rod.k, rod.material.c_long
     # the time at which Phi (without delay) is 40: beyond it nothing counts
     t_end = (40.0 * (m + 1.0) / (2.0 * c * k * ra ** m)) ** (1.0 / (m + 1.0)) + delay
     s = np.linspace(0.0, t_end, points)
@@ -126,7 +101,7 @@ def run_rod(rate: float, seed: int = 1, workdir: str | None = None, **variables:
     rod = Rod(k=res.number("k"), m=res.number("m"))
     dx = res.number("dx")
     frag = fragments_of(run.final, dx)
-    delay = res.number("h") / rod.c_grow
+    delay = res.number("h") / (0.4 * rod.material.c_long)   # the model's default crack speed, 0.4 c_L
     n_closed = fractures_per_length_closed(rod, rate)
     n_delay = fractures_per_length(rod, rate, delay)
     return {"rate": rate, "seed": seed, "cfl": res.number("cfl"), "dx": dx, "n": res.integer("n"),
@@ -142,7 +117,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The runs with the options of add_arguments (python -m lammps_dsph fragments)."""
     rows: list[RodRun] = []
     for rate in (1e3, 4e3):
         for seed in range(1, args.seeds + 1):
@@ -183,10 +157,8 @@ def job(args: argparse.Namespace) -> int:
     return 0
 
 
-
 def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], path: str) -> None:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = pyplot().subplots(figsize=(6, 4))
     for rate, colour in ((1e3, "C0"), (4e3, "C1")):
         sizes = np.sort([s for r in rows if r["rate"] == rate for s in r["sizes"][1:-1]])[::-1] * 1e3
         if sizes.size == 0:
@@ -197,9 +169,8 @@ def _plot(rows: Sequence[RodRun], per_rate: Mapping[str, Mapping[str, float]], p
         ax.axvline(s["predicted_size"] * 1e3, color=colour, ls="--")
         ax.axvline(s["predicted_size_delay"] * 1e3, color=colour, ls=":")
     ax.set_xscale("log")
-    ax.set_xlabel("fragment size (mm)")
-    ax.set_ylabel("fraction of fragments larger")
-    ax.set_title("brittle rod: fragments (steps) and predicted mean (--, : with the failure delay)", fontsize=8)
-    ax.legend(fontsize=8)
+    decorate(ax, "fragment size (mm)", "fraction of fragments larger",
+             "brittle rod: fragments (steps) and predicted mean (--, : with the failure delay)", legend=8, grid="",
+             fontsize=8)
     fig.tight_layout()
     save(fig, path)

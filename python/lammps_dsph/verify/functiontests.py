@@ -1,15 +1,9 @@
-"""The paper's function tests (Sections 2-3) and their 2D/3D analogues.
-
-Each function runs an example deck of ``examples/function-tests`` in process
-(runs.run_inprocess) and compares the SPH, CSPM and DSPH estimates of compute
-sph/interp with the exact field.  They return the Run with the measurement as its
-``result`` (``.value()`` raises if the run stopped).
-"""
+"""The paper's function tests (Sections 2-3) and their 2D/3D analogues, run in process: the SPH, CSPM and
+DSPH estimates of compute sph/interp against the exact field."""
 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 from dataclasses import dataclass, field
 
@@ -18,7 +12,7 @@ import numpy as np
 from ..dumps import Array
 from ..inprocess import Measured, Session, run_inprocess
 from ..session import repo_root
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save, write_json
 
 ESTIMATES = ("sph", "cspm", "dsph")   # the columns of compute sph/interp, in order
 
@@ -49,9 +43,8 @@ class PaperSweep:
 
 
 def paper_sweep(deck: str, xs: Array, ys: Array, k: int = 1) -> Measured[PaperSweep]:
-    """The eq (7)/(9) tests for every (x, y) at resolution k (in.function-tests -var k:
-    20k particles at spacing 1/k, particles 10k+1 and 10k+2 moved by x/k and y/k, the
-    estimates read at particle 10k, x = 10); exact value 100, exact derivative 10."""
+    """The eq (7)/(9) tests for every (x, y) at resolution k (20k particles at spacing 1/k, particles 10k+1
+    and 10k+2 moved by x/k and y/k, read at particle 10k); exact value 100, exact derivative 10."""
 
     def measure(session: Session) -> PaperSweep:
         out = PaperSweep(xs=np.asarray(xs), ys=np.asarray(ys), k=k, natoms=session.natoms())
@@ -101,8 +94,7 @@ def analogue(deck: str, dim: int, shape: str, seed: int = 4928, jitter: float = 
     particle spacing (and h, the jitter) by k on the same domain."""
 
     def measure(session: Session) -> AnalogueResult:
-        order = np.argsort(session.atoms("id"))
-        types = session.atoms("type")[order]
+        types = session.atoms("type")[np.argsort(session.atoms("id"))]
         ncols = 4 + 3 * dim
         value = _by_id(session, "value", ncols)
         grad = _by_id(session, "grad", ncols)
@@ -148,9 +140,7 @@ def run_example(example_dir: str, quiet: bool = False) -> dict[str, object]:
                 "gradient_max_rel_error": r.gradient_max_rel_error,
                 "dsph_gradient_fallbacks": r.dsph_gradient_fallbacks,
             }
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(results, fh, indent=2)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), results, indent=2)
     if not quiet:
         print_summary(sweep.max_errors(), {k: v for k, v in results.items() if k[0].isdigit()})
     return results
@@ -158,25 +148,24 @@ def run_example(example_dir: str, quiet: bool = False) -> dict[str, object]:
 
 def print_summary(paper: dict[str, dict[str, float]], analogues: dict[str, object]) -> None:
     """The table `python -m lammps_dsph function-tests` prints: each estimate's largest error."""
+    def row(label: str, errors: dict[str, float]) -> None:
+        print(f"  {label:28s} " + " ".join(f"{errors[s]:12.4g}" for s in ESTIMATES))
+
     print("Function tests (Yan, Xu & Zhang 2013, Sections 2-3): largest error at particle 10")
     print(f"  {'test':28s} {'SPH':>12s} {'CSPM':>12s} {'DSPH':>12s}")
-    for key, label in (("value_eq7_max_abs_error", "value, eq (7), exact 100"),
-                       ("derivative_eq9_max_abs_error", "derivative, eq (9), exact 10")):
-        row = paper[key]
-        print(f"  {label:28s} {row['sph']:12.4g} {row['cspm']:12.4g} {row['dsph']:12.4g}")
+    row("value, eq (7), exact 100", paper["value_eq7_max_abs_error"])
+    row("derivative, eq (9), exact 10", paper["derivative_eq9_max_abs_error"])
     print("2D/3D analogues (jittered particles): largest relative error over all particles")
     for key, entry in analogues.items():
         assert isinstance(entry, dict)
-        v, g = entry["value_max_rel_error"], entry["gradient_max_rel_error"]
-        print(f"  {key + ' value':28s} {v['sph']:12.4g} {v['cspm']:12.4g} {v['dsph']:12.4g}")
-        print(f"  {key + ' gradient':28s} {g['sph']:12.4g} {g['cspm']:12.4g} {g['dsph']:12.4g}")
+        row(key + " value", entry["value_max_rel_error"])
+        row(key + " gradient", entry["gradient_max_rel_error"])
 
 
 def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
     """|error| at particle 10 over the (x, y) displacements, one panel per estimate and test."""
-    plt = pyplot()
     xs, ys = sweep.xs, sweep.ys
-    fig, axes = plt.subplots(2, len(ESTIMATES), figsize=(4.0 * len(ESTIMATES), 6.6), constrained_layout=True)
+    fig, axes = pyplot().subplots(2, len(ESTIMATES), figsize=(4.0 * len(ESTIMATES), 6.6), constrained_layout=True)
     extent = (ys[0], ys[-1], xs[0], xs[-1])
     for row, (label, errs) in enumerate((("value, eq (7)", sweep.value_error),
                                          ("derivative, eq (9)", sweep.deriv_error))):
@@ -193,7 +182,6 @@ def sweep_error_maps(sweep: PaperSweep, path: str) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph function-tests"""
     example = os.path.join(repo_root(), "examples", "function-tests")
     run_example(example)
     print(f"Figure: {os.path.join(example, 'function-tests.png')}")

@@ -1,12 +1,5 @@
-"""A loaded contact at rest (examples/interface-lattice): a periodic stack of two atom
-types under a uniform stress, seeded with round-off noise or one lattice mode, and the
-growth rate of its largest speed per scheme, option, load and time step.
-
-The exact answer: nothing moves.  A positive growth rate is the scheme's own instability
-at an interface between two types (two bodies pressed together).
-
-    python -m lammps_dsph interface-lattice [--out examples/interface-lattice] [--quick]
-"""
+"""A loaded contact at rest (examples/interface-lattice): the growth rate of round-off or of one lattice
+mode at a compressed interface between two types; exact answer: nothing moves."""
 
 from __future__ import annotations
 
@@ -24,7 +17,6 @@ from ..runs import run_deck
 from .common import Variant, deck_path, example_dir, write_json
 
 HISTORY = ("step", "dt", "energy_error", "min_rho_rel", "n_fallback", "K", "U", "time", "vmax")
-NOISE_SPEED = 1.5e-14   # m/s, the largest speed of the deck's velocity create 1e-9 K
 LINEAR_LIMIT = 1e-6     # m/s: the fit ends where the largest speed first reaches it
 
 
@@ -109,10 +101,8 @@ LOADS = (
 
 
 def growth_rate(time: np.ndarray, vmax: np.ndarray, dx_cl: float, limit: float = LINEAR_LIMIT) -> float:
-    """The exponential rate of the largest speed per acoustic time dx/c_L: the logarithm of
-    the ratio of its maxima over the last and the first fifth of the linear part of the
-    run (up to where it first reaches ``limit``), over the time between their middles.
-    Maxima over windows, so that an oscillating mode's phase does not count."""
+    """Exponential rate of the largest speed per dx/c_L: the log ratio of its maxima over the last and the first
+    fifth of the linear part of the run (up to ``limit``), over the time between their middles."""
     above = np.nonzero(~(vmax < limit))[0]    # (a non-finite speed counts as above)
     end = int(above[0]) + 1 if len(above) else len(time)
     t, v = time[:end] / dx_cl, np.where(np.isfinite(vmax[:end]), vmax[:end], limit)
@@ -139,15 +129,14 @@ def run_stack(option: Variant, load: Load, perturbation: Perturbation = NOISE, n
                    label=f"{option.label} | {load.name} | {perturbation.name}")
     h = run.history
     found = re.search(r"^STACK dx/cl ([-+0-9.eE]+)", run.text, re.M)
-    nan = math.nan
-    ok = bool(h.get("step") is not None and len(h["step"]) and found)
-    growth = growth_rate(np.asarray(h["time"]), np.asarray(h["vmax"]), float(found.group(1))) \
-        if ok and found else nan
-    return StackRun(option=option.label, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
-                    nsteps=nsteps, completed=run.completed, error=run.error, growth=growth,
-                    vmax_end=float(h["vmax"][-1]) if ok else nan,
-                    vmax_peak=float(np.max(h["vmax"])) if ok else nan,
-                    history={k: [float(x) for x in h[k]] for k in ("step", "vmax")} if ok else {})
+    out = StackRun(option=option.label, load=load.name, perturbation=perturbation.name, cfl=cfl, adaptive=adaptive,
+                   nsteps=nsteps, completed=run.completed, error=run.error, growth=math.nan, vmax_end=math.nan,
+                   vmax_peak=math.nan)
+    if found and h.get("step") is not None and len(h["step"]):
+        out.growth = growth_rate(np.asarray(h["time"]), np.asarray(h["vmax"]), float(found.group(1)))
+        out.vmax_end, out.vmax_peak = float(h["vmax"][-1]), float(np.max(h["vmax"]))
+        out.history = {k: [float(x) for x in h[k]] for k in ("step", "vmax")}
+    return out
 
 
 def cell(r: StackRun) -> str:

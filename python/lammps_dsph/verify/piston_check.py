@@ -1,12 +1,5 @@
-"""The elastic-plastic piston (examples/piston) measured against its exact answer
-(lammps_dsph.verify.piston): a resolution series, a time-step series and variants of
-examples/piston/in.piston; from the per-column profile of the target at the final time,
-the plateau stresses (HEL and plastic) and velocities (means over the central half of
-each exact plateau), both front positions (where sigma_xx crosses the midpoint between
-the plateaus on either side) against the exact D t, and the wall time of each run.
-
-    python -m lammps_dsph piston [--quick] [--exact] [--out examples/piston]
-"""
+"""The elastic-plastic piston (examples/piston) against its exact answer (verify.piston): resolution and
+time-step series and variants; plateau stresses and velocities, front positions and widths of the final profile."""
 
 from __future__ import annotations
 
@@ -20,11 +13,9 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..runs import run_deck
-from .common import deck_path, example_dir, write_json
+from .common import Progress, deck_path, decorate, example_dir, pyplot, save, write_json
 from .piston import COPPER, U_PISTON, PistonSolution, acoustic, front_positions, profiles, solve
 from .piston import table as exact_table
-from .plots import decorate, pyplot, save
-from .progress import Progress
 
 L_TARGET = 0.01  # must match examples/piston/in.piston
 DEFAULT_VISC = "0.6 0.6 0.1"  # the deck's default viscosity
@@ -69,8 +60,8 @@ def crossing(x: np.ndarray, values: np.ndarray, level: float, below: float | Non
     by linear interpolation between neighbouring columns; NaN if it never does."""
     order = np.argsort(x)
     x, values = x[order], values[order]
-    keep = np.ones(x.shape, dtype=bool) if below is None else x < below
-    x, values = x[keep], values[keep]
+    if below is not None:
+        x, values = x[x < below], values[x < below]
     d = values - level
     idx = np.nonzero(np.sign(d[:-1]) * np.sign(d[1:]) <= 0)[0]
     idx = idx[d[idx] != d[idx + 1]]
@@ -98,29 +89,30 @@ class Metrics:
     width_plastic: float
     exact: dict[str, float] = field(default_factory=dict)
 
+    def error(self, name: str, exact: str = "") -> float:
+        """A measured value relative to its exact one (of the same name, or ``exact``), minus 1."""
+        return float(getattr(self, name)) / self.exact[exact or name] - 1.0
+
     @property
     def hel_error(self) -> float:
-        return self.sigma_hel / self.exact["sigma_hel"] - 1.0
+        return self.error("sigma_hel")
 
     @property
     def hel_flat_error(self) -> float:
-        return self.sigma_hel_flat / self.exact["sigma_hel"] - 1.0
+        return self.error("sigma_hel_flat", "sigma_hel")
 
     @property
     def plastic_error(self) -> float:
-        return self.sigma_plastic / self.exact["sigma_plastic"] - 1.0
+        return self.error("sigma_plastic")
 
     def front_errors(self) -> tuple[float, float]:
         """Front position errors relative to the exact distance travelled."""
-        return (self.x_elastic / self.exact["x_elastic"] - 1.0,
-                self.x_plastic / self.exact["x_plastic"] - 1.0)
+        return self.error("x_elastic"), self.error("x_plastic")
 
 
 def flattest(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
-    """The value at the column of smallest |d values/dx| (3-column running mean) in lo < x < hi.
-
-    Where the fronts are so wide that no column between them is free of both, this
-    picks the top of the precursor rather than a window mean that leans on the tails."""
+    """The value where the 3-column running mean is flattest in lo < x < hi (the top of the precursor
+    when no column is free of both fronts)."""
     order = np.argsort(x)
     x, values = x[order], values[order]
     if x.size < 5:
@@ -136,25 +128,24 @@ def flattest(x: np.ndarray, values: np.ndarray, lo: float, hi: float) -> float:
 
 
 def measure(profile: Profile, t: float, sol: PistonSolution) -> Metrics:
-    """Plateaus over the central half of each exact plateau, fronts at the midpoints.
-
-    Front widths: the distance between the crossings of 25 % and 75 % of the jump
-    (between the measured plateaus on either side)."""
+    """Plateaus over the central half of each exact plateau, fronts at the midpoints, widths between 25 % and
+    75 % of the jump."""
     if sol.hel is None or sol.elastic_shock is None or sol.plastic_shock is None:
         raise ValueError("the measurement needs the two-wave answer")
     f = front_positions(sol, t)
     a, b, c = f["piston"], f["plastic"], f["elastic"]
-    s_pl, n_pl = window_mean(profile.x, profile.sigma_xx, a + 0.25 * (b - a), b - 0.25 * (b - a))
-    s_el, n_el = window_mean(profile.x, profile.sigma_xx, b + 0.25 * (c - b), c - 0.25 * (c - b))
-    u_pl, _ = window_mean(profile.x, profile.u, a + 0.25 * (b - a), b - 0.25 * (b - a))
-    u_el, _ = window_mean(profile.x, profile.u, b + 0.25 * (c - b), c - 0.25 * (c - b))
-    x_el = crossing(profile.x, profile.sigma_xx, 0.5 * s_el)
-    x_pl = crossing(profile.x, profile.sigma_xx, 0.5 * (s_el + s_pl), below=x_el)
-    s_flat = flattest(profile.x, profile.sigma_xx, x_pl, x_el)
-    w_el = (crossing(profile.x, profile.sigma_xx, 0.25 * s_el)
-            - crossing(profile.x, profile.sigma_xx, 0.75 * s_el))
-    w_pl = (crossing(profile.x, profile.sigma_xx, s_el + 0.25 * (s_pl - s_el), below=x_el)
-            - crossing(profile.x, profile.sigma_xx, s_el + 0.75 * (s_pl - s_el), below=x_el))
+    x, sxx = profile.x, profile.sigma_xx
+    plastic, elastic = (a + 0.25 * (b - a), b - 0.25 * (b - a)), (b + 0.25 * (c - b), c - 0.25 * (c - b))
+    s_pl, n_pl = window_mean(x, sxx, *plastic)
+    s_el, n_el = window_mean(x, sxx, *elastic)
+    u_pl, _ = window_mean(x, profile.u, *plastic)
+    u_el, _ = window_mean(x, profile.u, *elastic)
+    x_el = crossing(x, sxx, 0.5 * s_el)
+    x_pl = crossing(x, sxx, 0.5 * (s_el + s_pl), below=x_el)
+    s_flat = flattest(x, sxx, x_pl, x_el)
+    w_el = crossing(x, sxx, 0.25 * s_el) - crossing(x, sxx, 0.75 * s_el)
+    w_pl = (crossing(x, sxx, s_el + 0.25 * (s_pl - s_el), below=x_el)
+            - crossing(x, sxx, s_el + 0.75 * (s_pl - s_el), below=x_el))
     exact = {"sigma_hel": sol.hel.sigma_xx, "sigma_plastic": sol.plastic.sigma_xx, "u_hel": sol.hel.u,
              "u_plastic": sol.plastic.u, "x_elastic": c, "x_plastic": b}
     return Metrics(time=t, sigma_hel=s_el, sigma_plastic=s_pl, u_hel=u_el, u_plastic=u_pl,
@@ -164,8 +155,6 @@ def measure(profile: Profile, t: float, sol: PistonSolution) -> Metrics:
 
 @dataclass
 class PistonRun:
-    """One run of in.piston and its measurements."""
-
     n: int
     scheme: str
     cfl: float
@@ -240,11 +229,8 @@ def run_piston(n: int, scheme: str = "dsph", cfl: float = 0.3, join: str = "cont
 
 
 def plan(quick: bool) -> dict[str, list[dict[str, object]]]:
-    """The runs of the check: a resolution series, a time-step series and variants.
-
-    Variants: standard SPH estimates; the corrected kernel gradient in the momentum
-    equation (momentum_correction yes); flyer and target as two bodies meeting through
-    the contact interface; h = 1.5 dx; a lower artificial viscosity."""
+    """The resolution and time-step series and (full) the variants: SPH, momentum_correction, two bodies,
+    h = 1.5 dx, a lower viscosity."""
     if quick:
         return {"resolution": [{"n": n} for n in (100, 200)],
                 "timestep": [{"n": 100, "cfl": c} for c in (0.3, 0.15)],
@@ -292,9 +278,7 @@ def table(runs: Sequence[PistonRun], sol: PistonSolution) -> list[str]:
 def figure(runs: Sequence[PistonRun], sol: PistonSolution, path: str, title: str = "") -> None:
     """sigma_xx and u against x for each run over the exact profiles, and sigma_xx
     around the two fronts (the precursor) enlarged."""
-    plt = pyplot()
-
-    fig, (ax_s, ax_u, ax_z) = plt.subplots(3, 1, figsize=(8, 10))
+    fig, (ax_s, ax_u, ax_z) = pyplot().subplots(3, 1, figsize=(8, 10))
     done = [(r, r.profile, r.metrics) for r in runs if r.profile is not None and r.metrics is not None]
     for r, prof, _ in done:
         for ax, y in ((ax_s, prof.sigma_xx / 1e6), (ax_u, prof.u), (ax_z, prof.sigma_xx / 1e6)):
@@ -330,7 +314,6 @@ def costs(quick: bool) -> list[float]:
 
 
 def run_series(quick: bool, sol: PistonSolution, progress: Progress) -> dict[str, list[PistonRun]]:
-    """Every run of the plan, by series."""
     series: dict[str, list[PistonRun]] = {}
     for name, specs in plan(quick).items():
         series[name] = []
@@ -374,7 +357,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The check with the options of add_arguments (python -m lammps_dsph piston)."""
     sol = solve(COPPER, U_PISTON)
     if args.exact:
         print(exact_table(sol))

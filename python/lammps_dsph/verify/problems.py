@@ -1,20 +1,11 @@
-"""The verification problems of the report, each run over a series of resolutions and
-measured against an answer that does not come from the code: the function tests of
-Yan, Xu & Zhang (2013) and their 2D/3D analogues; identical and bimaterial elastic bars
-(exact 1D-strain answers); separating blocks (exact answer: no stress); the Liu & Liu
-(2003) and Sod (1978) shock tubes against the exact Riemann solution (Toro 2009,
-lammps_dsph.verify.riemann).  LAMMPS's own MACHDYN ``smd/ulsph`` runs the bars and the
-separating blocks side by side (lammps_dsph.verify.machdyn).
-
-Every run goes through lammps_dsph.runs; a run that fails is a FAILED row (its error
-line is the note), never an exception.  Row times are ``Run.time`` (LAMMPS loop time;
-the function tests: the whole evaluation), the median of 3 runs below 0.5 s.
-"""
+"""The report's problems over series of resolutions against answers that do not come from the code: the
+function tests, elastic bars, separating blocks and the Liu & Liu and Sod shock tubes, with MACHDYN's smd/ulsph
+beside them; a failed run is a FAILED row."""
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import partial
 
@@ -23,13 +14,11 @@ import numpy as np
 from .. import schemes
 from ..dumps import Frame
 from ..inprocess import Measured, Session, run_inprocess
-from ..runs import Run, run_deck
+from ..runs import run_deck
 from .bars import L_BAR, BarResult, run_bars
+from .common import Progress
 from .functiontests import ESTIMATES, analogue, paper_sweep
-from .machdyn import LABEL as PEER
-from .machdyn import ULSPH_VON_MISES, run_bars_ulsph, separating_deck
 from .materials import ELASTIC, STEEL, impact_interface
-from .progress import Progress
 from .riemann import State, sample, star_state
 from .workprecision import Row, failed_row, timed
 
@@ -41,6 +30,11 @@ SHOCK_SCHEMES: tuple[str, ...] = ("paper_sph_summation", "paper_sph", "cspm", "d
 ESTIMATE_LABELS = {"sph": "SPH", "cspm": "CSPM", "dsph": "DSPH"}
 
 SECONDS_PER_PARTICLE_STEP = 1.3e-6   # measured on the quick profile: for the time left only
+# LAMMPS's MACHDYN smd/ulsph, the peer of the bars and the separating blocks: the decks *-ulsph take the same
+# options, with compute ``solid`` = smd/ulsph/stress (xx, yy, zz, xy, xz, yz, von Mises); MACHDYN's printf
+# banner is silenced (quiet runs)
+PEER = "smd/ulsph (MACHDYN)"
+ULSPH_STRESS_XX, ULSPH_VON_MISES = 0, 6
 
 
 def label(scheme: str) -> str:
@@ -48,14 +42,9 @@ def label(scheme: str) -> str:
 
 
 def exact_striker_mean_velocity(t_over_T: np.ndarray, v: float) -> np.ndarray:
-    """Identical elastic bars in 1D strain, T = 2L/c: the striker's mean velocity is
-    v (1 - t/T) while in contact (compression front, then release from its free end,
-    each sweeping the bar at c), and 0 after the contact time."""
+    """Identical bars, T = 2L/c: the striker's mean velocity is v (1 - t/T) in contact, 0 after."""
     t = np.asarray(t_over_T)
     return np.where(t < 1.0, v * (1.0 - t), 0.0)
-
-
-# ---------------------------------------------------------------- elastic bars
 
 
 def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int) -> Row:
@@ -73,24 +62,6 @@ def _bar_row(problem: str, scheme: str, r: BarResult, seconds: float, reps: int)
                hist, L_BAR / r.n, reps)
 
 
-def _timed_bar(make: Callable[[], BarResult]) -> tuple[BarResult, float, int]:
-    """runs.timed for the bar runs: the first result, the (median) time, the number of runs."""
-    first: list[BarResult] = []
-
-    def one() -> Run:
-        result = make()
-        first.append(result)
-        return result.run
-
-    _, seconds, reps = timed(one)
-    return first[0], seconds, reps
-
-
-def bar_problem_name(striker: str, target: str) -> str:
-    """bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel."""
-    return f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
-
-
 def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Progress,
                 peer_root: str | None = None, peer_resolutions: Sequence[int] | None = None,
                 striker: str = "steel") -> list[Row]:
@@ -100,17 +71,20 @@ def bar_problem(deck: str, resolutions: Sequence[int], target: str, progress: Pr
         raise ValueError(f"bar_problem: the smd/ulsph deck has a {PEER_STRIKER} striker, not {striker}")
     rows = []
     tend = 1.5 if target == striker else 0.3
-    problem = bar_problem_name(striker, target)
+    # bars-steel (identical), bars-aluminium (steel onto aluminium), bars-aluminium-steel
+    problem = f"bars-{target}" if striker == "steel" else f"bars-{striker}-{target}"
     for scheme in SCHEMES:
         for n in resolutions:
             progress.step(f"bars ({striker} onto {target}) {label(scheme)} n={n}")
-            r, seconds, reps = _timed_bar(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend,
-                                                  striker=striker))
+            r, seconds, reps = timed(partial(run_bars, deck, n, target=target, scheme=scheme, tend=tend,
+                                             striker=striker))
             rows.append(_bar_row(problem, label(scheme), r, seconds, reps))
     if peer_root is not None:
         for n in (peer_resolutions or resolutions):
             progress.step(f"bars ({target}) {PEER} n={n}")
-            r, seconds, reps = _timed_bar(partial(run_bars_ulsph, peer_root, n, target=target, tend=tend))
+            peer_deck = os.path.join(peer_root, "examples", "bars", "in.bars-ulsph")
+            r, seconds, reps = timed(partial(run_bars, peer_deck, n, target=target, scheme=None, tend=tend,
+                                             stress_column=ULSPH_STRESS_XX, quiet=True))
             rows.append(_bar_row(problem, PEER, r, seconds, reps))
     return rows
 
@@ -141,15 +115,7 @@ def bar_problems(deck: str, resolutions: Sequence[int], progress: Progress, peer
                                    peer_resolutions=peer_resolutions)]
 
 
-# ---------------------------------------------------------------- separating blocks
-
 SEP_L = 0.02  # block length, m (examples/separating-blocks)
-
-
-def separating_reference_stress(target: str = "aluminium", v: float = 20.0) -> float:
-    """Stress scale of the separating blocks: the interface stress the same blocks would
-    carry if they collided at |v| (1D strain, Z1 Z2 v / (Z1 + Z2))."""
-    return impact_interface(STEEL, ELASTIC[target], v)[1]
 
 
 @dataclass
@@ -169,7 +135,7 @@ def run_separating(deck: str, n: int, variables: Mapping[str, object], peer: boo
     |pressure| over all particles against time; exact answer 0 (and velocities v, 0)."""
     target = str(variables.get("target", "aluminium"))
     v = abs(float(str(variables.get("v", -20.0))))
-    sref = separating_reference_stress(target, v)
+    sref = impact_interface(STEEL, ELASTIC[target], v)[1]   # the stress scale: the blocks colliding at |v|
 
     def measure(session: Session) -> Separation:
         nsteps = int(session.equal("nsteps"))
@@ -215,7 +181,7 @@ def separating_problem(root: str, resolutions: Sequence[int], progress: Progress
     cases: list[tuple[str, str, dict[str, object], bool]] = [
         (label(s), deck, {"scheme": s}, False) for s in SCHEMES]
     if peer:
-        cases.append((PEER, separating_deck(root), {}, True))
+        cases.append((PEER, deck.replace("in.separating-blocks", "in.separating-blocks-ulsph"), {}, True))
     rows = []
     for name, path, var, is_peer in cases:
         for n in resolutions:
@@ -236,16 +202,12 @@ def separating_costs(resolutions: Sequence[int], peer: bool = True) -> list[floa
     return out + ([20.0 * n ** 3 * SECONDS_PER_PARTICLE_STEP for n in resolutions] if peer else [])
 
 
-# ---------------------------------------------------------------- function tests
-
 FT_SWEEP = (np.array([-0.5, -0.25, 0.0, 0.25, 0.45]), np.array([-0.5, -0.25, 0.0, 0.5, 0.95]))
 
 
 def function_test_problems(root: str, ks_1d: Sequence[int], ks_nd: Sequence[int], progress: Progress) -> list[Row]:
-    """Value and gradient errors of SPH, CSPM, DSPH (compute sph/interp): the paper's 1D
-    set-up refined by k (largest error at the interface particle over a 5 x 5 sweep of
-    the two displaced particles) and the jittered 2D/3D analogues with a curved
-    interface refined by k (largest relative error over all particles)."""
+    """Value and gradient errors of SPH, CSPM and DSPH: the paper's 1D set-up over a 5 x 5 sweep and the
+    jittered 2D/3D analogues with a curved interface, refined by k."""
     folder = os.path.join(root, "examples", "function-tests")
     rows: list[Row] = []
     for k in ks_1d:
@@ -284,9 +246,6 @@ def function_test_costs(ks_1d: Sequence[int], ks_nd: Sequence[int]) -> list[floa
     return [0.1] * (len(ks_1d) + 2 * len(ks_nd))
 
 
-# ---------------------------------------------------------------- shock tubes
-
-
 @dataclass(frozen=True)
 class Tube:
     left: tuple[float, float, float]
@@ -316,10 +275,8 @@ def shock_errors(d: Frame, left: State, right: State, t: float) -> dict[str, flo
 
 def shock_problem(deck: str, scales: Sequence[int], progress: Progress, tube: Tube = LIU,
                   frames: int = 10) -> list[Row]:
-    """Shock tube at t = 0.2 against the exact Riemann solution (riemann.py, Toro 2009):
-    L1 errors of rho, u, p over |x| < 0.5 (and of rho within 0.05 of the contact).  The
-    finest run of each scheme also dumps ``frames`` frames, whose L1 rho error against
-    the exact solution at the frame's time is the error history against simulated time."""
+    """L1 errors of rho, u, p (|x| < 0.5) and of rho near the contact at t = 0.2 against the exact Riemann
+    solution; the finest run of each scheme dumps ``frames`` frames for the error history."""
     left, right = State(*tube.left), State(*tube.right)
     rows = []
     for scheme in SHOCK_SCHEMES:

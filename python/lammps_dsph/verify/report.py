@@ -1,15 +1,6 @@
-"""Error against run time: the verification report (``make report``,
-``python -m lammps_dsph report [--quick] [--dt-series]``).
-
-For each verification problem (lammps_dsph.verify.problems) and scheme, a series of
-resolutions is run; each run's error is measured against an answer that does not come
-from the code, together with its run time (work-precision) and, where the exact answer
-is known in time, the error history against simulated time (lammps_dsph.verify.workprecision).
-Then the sections of lammps_dsph.verify.stability and lammps_dsph.verify.taylor (with ``--dt-series``
-the Taylor bar's time-step series).  Writes report/index.md, results.json and PNG
-figures.  A run that fails is a FAILED row of its table; a section that fails is a
-FAILED section; neither stops the report.
-"""
+"""The verification report (``make report``): error against run time of each problem and scheme over a
+series of resolutions, then the piston, failure, stability and Taylor sections; report/index.md, results.json and
+figures.  A failed run is a FAILED row, a failed section a FAILED section."""
 
 from __future__ import annotations
 
@@ -28,7 +19,7 @@ from ..inprocess import run_inprocess
 from ..session import repo_root
 from . import problems as pb
 from . import stability, taylor
-from .progress import Progress
+from .common import Progress
 from .workprecision import FLOOR, REPEATS, SHORT_RUN, Problem, Row, figures, pareto, problem_summary, table
 
 BIMATERIAL_BAR_METRICS = ["interface_stress", "interface_stress_L1", "interface_velocity"]
@@ -113,24 +104,28 @@ FULL = Profile(bars=(25, 50, 100, 200, 400), bars_peer=(25, 50, 100, 200), separ
                ft_1d=(1, 2, 4, 8, 16), ft_nd=(1, 2, 3, 4, 5), shock=(1, 2, 3, 4, 6), sod=(1, 2, 3, 4, 6))
 
 
-def costs(p: Profile) -> list[float]:
+def costs(p: Profile, groups: Sequence[str] = ("ft", "bars", "blocks", "shock-tubes")) -> list[float]:
     """Expected seconds of every run of the problems, in the order ``problem_rows`` runs them."""
-    return (pb.function_test_costs(p.ft_1d, p.ft_nd) + pb.bar_costs(p.bars, p.bars_peer)
-            + pb.separating_costs(p.separating) + pb.shock_costs(p.shock, pb.LIU) + pb.shock_costs(p.sod, pb.SOD))
+    return ((pb.function_test_costs(p.ft_1d, p.ft_nd) if "ft" in groups else [])
+            + (pb.bar_costs(p.bars, p.bars_peer) if "bars" in groups else [])
+            + (pb.separating_costs(p.separating) if "blocks" in groups else [])
+            + (pb.shock_costs(p.shock, pb.LIU) + pb.shock_costs(p.sod, pb.SOD) if "shock-tubes" in groups else []))
 
 
-def problem_rows(root: str, p: Profile, progress: Progress) -> list[Row]:
-    deck = os.path.join(root, "examples", "bars", "in.bars")
+def problem_rows(root: str, p: Profile, progress: Progress, groups: Sequence[str] = ("ft", "bars", "blocks",
+                                                                                    "shock-tubes")) -> list[Row]:
+    """The rows of the problems of ``groups``, in the report's order."""
     shock_deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
-    rows = pb.function_test_problems(root, p.ft_1d, p.ft_nd, progress)
-    rows += pb.bar_problems(deck, p.bars, progress, peer_root=root, peer_resolutions=p.bars_peer)
-    rows += pb.separating_problem(root, p.separating, progress)
-    rows += pb.shock_problem(shock_deck, p.shock, progress, pb.LIU)
-    rows += pb.shock_problem(shock_deck, p.sod, progress, pb.SOD)
+    rows = pb.function_test_problems(root, p.ft_1d, p.ft_nd, progress) if "ft" in groups else []
+    if "bars" in groups:
+        rows += pb.bar_problems(os.path.join(root, "examples", "bars", "in.bars"), p.bars, progress, peer_root=root,
+                                peer_resolutions=p.bars_peer)
+    if "blocks" in groups:
+        rows += pb.separating_problem(root, p.separating, progress)
+    if "shock-tubes" in groups:
+        rows += pb.shock_problem(shock_deck, p.shock, progress, pb.LIU) + pb.shock_problem(shock_deck, p.sod,
+                                                                                           progress, pb.SOD)
     return rows
-
-
-# ---------------------------------------------------------------- sections of other modules
 
 
 @dataclass
@@ -163,9 +158,6 @@ def run_section(section: Section, progress: Progress) -> tuple[str, str]:
         where = traceback.format_exc(limit=-3).strip().replace("\n", "\n    ")
         return section.title, (f"## {section.title}: FAILED\n\nThis section failed: {type(exc).__name__}: "
                                f"{' '.join(str(exc).split())[:300]}\n\n    {where}\n")
-
-
-# ---------------------------------------------------------------- the report
 
 
 def machine_info() -> dict[str, str]:
@@ -275,21 +267,6 @@ def main(root: str, quick: bool = False, dt_series: bool = False, folder: str | 
     return write(rows, folder, quick, progress.elapsed(), made, info)
 
 
-def _refreshed_rows(root: str, group: str, progress: Progress) -> list[Row]:
-    """The rows of one group of problems (full profile), run again."""
-    if group == "bars":
-        progress.plan(pb.bar_costs(FULL.bars, FULL.bars_peer))
-        deck = os.path.join(root, "examples", "bars", "in.bars")
-        return pb.bar_problems(deck, FULL.bars, progress, peer_root=root, peer_resolutions=FULL.bars_peer)
-    if group == "blocks":
-        progress.plan(pb.separating_costs(FULL.separating))
-        return pb.separating_problem(root, FULL.separating, progress)
-    progress.plan(pb.shock_costs(FULL.shock, pb.LIU) + pb.shock_costs(FULL.sod, pb.SOD))
-    deck = os.path.join(root, "examples", "shock-tube", "in.shock-tube")
-    return (pb.shock_problem(deck, FULL.shock, progress, pb.LIU)
-            + pb.shock_problem(deck, FULL.sod, progress, pb.SOD))
-
-
 # the groups ``refresh`` can run again: the problems of each (rows of results.json), or
 # for "stability" and "taylor" no problem but the report's section of that title
 REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
@@ -302,10 +279,8 @@ REFRESH_GROUPS: dict[str, Callable[[str], bool]] = {
 
 
 def refresh(root: str, group: str, folder: str | None = None, progress: Progress | None = None) -> str:
-    """Run one group of problems again (``REFRESH_GROUPS``, full profile) and rewrite the
-    report in ``folder`` with them, keeping the other problems' rows (results.json) and
-    the other sections (index.md) as they are: for a change of one problem's deck, exact
-    answer or scheme."""
+    """Run one group of ``REFRESH_GROUPS`` again (full profile) and rewrite the report in ``folder``, keeping
+    the other rows (results.json) and sections (index.md)."""
     if group not in REFRESH_GROUPS:
         raise ValueError(f"report refresh: unknown group {group!r}; expected one of {sorted(REFRESH_GROUPS)}")
     from . import failure_report
@@ -335,7 +310,8 @@ def refresh(root: str, group: str, folder: str | None = None, progress: Progress
         taylor.copy_to_example(Path(folder))
         fresh = []
     else:
-        fresh = _refreshed_rows(root, group, progress)
+        progress.plan(costs(FULL, (group,)))
+        fresh = problem_rows(root, FULL, progress, (group,))
     # read after the runs, so that a refresh of another group in the meantime is kept
     with open(os.path.join(folder, "results.json")) as fh:
         old = json.load(fh)
@@ -366,7 +342,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """python -m lammps_dsph report [--quick] [--dt-series] [--only GROUP]"""
     if args.only:
         print(f"Report: {refresh(repo_root(), args.only)}")
     else:

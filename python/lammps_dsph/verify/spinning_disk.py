@@ -1,14 +1,5 @@
-"""A free spinning elastic disk (examples/spinning-disk): the energy and angular momentum
-of the forces against their exact conservation, for the default scheme and the
-variants that show which term conserves what, with a resolution series and a
-time-step series of the default.
-
-No viscosity and no external force, so the exact answer keeps the total energy and the
-angular momentum; what a run measures is their relative drift: the largest |(E -
-E0)/E0| and |(L - L0)/L0| over the run, and the final ones.
-
-    python -m lammps_dsph spinning-disk [--out examples/spinning-disk] [--quick]
-"""
+"""A free spinning elastic disk (examples/spinning-disk): the drift of energy and angular momentum (exact:
+conserved) per scheme, with resolution and time-step series of the default."""
 
 from __future__ import annotations
 
@@ -21,8 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..runs import Run, run_deck
-from .common import Variant, deck_path, example_dir, write_json
-from .plots import pyplot, save
+from .common import Variant, deck_path, decorate, example_dir, pyplot, save, write_json
 
 HISTORY = ("step", "time", "energy_error", "angmom_error", "momentum", "rmax")
 R_DISK = 0.01      # m, the deck's radius
@@ -60,19 +50,15 @@ def run_disk(variant: Variant, n: int = 20, cfl: float = 0.3, turns: float = 0.2
                    history=HISTORY)
     h = run.history
     done = run.completed and "energy_error" in h and len(h["energy_error"]) > 0
-    nan = math.nan
-    e = np.abs(h["energy_error"]) if done else np.array([nan])
-    a = np.abs(h["angmom_error"]) if done else np.array([nan])
+    e, a = (h["energy_error"], h["angmom_error"]) if done else (np.array([math.nan]), np.array([math.nan]))
     return DiskRun(variant=variant.label, n=n, cfl=cfl, turns=turns, completed=done, error=run.error,
                    steps=run.steps, atoms=run.atoms, loop_time_s=round(run.loop_time, 3),
-                   energy_error_max=float(np.max(e)), energy_error_final=float(h["energy_error"][-1]) if done else nan,
-                   angmom_error_max=float(np.max(a)), angmom_error_final=float(h["angmom_error"][-1]) if done else nan,
-                   ), run
+                   energy_error_max=float(np.max(np.abs(e))), energy_error_final=float(e[-1]),
+                   angmom_error_max=float(np.max(np.abs(a))), angmom_error_final=float(a[-1])), run
 
 
 def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 4))
     for label, run in histories:
         h = run.history
         if not run.completed or "time" not in h:
@@ -80,11 +66,8 @@ def _figure(histories: Sequence[tuple[str, Run]], path: str) -> None:
         turns = h["time"] * V_RIM / R_DISK / (2 * math.pi)
         axes[0].semilogy(turns, np.abs(h["energy_error"]) + 1e-18, label=label)
         axes[1].semilogy(turns, np.abs(h["angmom_error"]) + 1e-18, label=label)
-    axes[0].set_ylabel("|E - E0| / E0")
-    axes[1].set_ylabel("|L - L0| / |L0|")
-    for ax in axes:
-        ax.set_xlabel("revolutions")
-        ax.grid(True, which="both", alpha=0.3)
+    for ax, ylabel in zip(axes, ("|E - E0| / E0", "|L - L0| / |L0|")):
+        decorate(ax, "revolutions", ylabel, grid="both")
     axes[0].legend(fontsize=8)
     fig.suptitle("Free spinning steel disk, R/dx = 20, CFL 0.3")
     fig.tight_layout()

@@ -1,18 +1,5 @@
-"""Numerical stability on stiff and extreme cases: the stability table.
-
-Every case is a deck under ``examples/<case>/in.<case>`` that writes, into
-``-var out DIR``, ``history.txt`` (fix ave/time: step, dt, energy error of compute
-sph/solid/conservation, min rho/rho0, number of atoms on the correction-matrix
-fallback, K, U, then case columns), ``final.dump`` and, for some cases,
-``frames.dump``.  This module runs each case x variant x scheme (the cases:
-lammps_dsph.verify.stability_cases, one run at a time) and tabulates; the figures are
-in lammps_dsph.verify.stability_plots.  A run that stops with an ERROR (or times out)
-is a row of the table, not an exception.
-
-    python -m lammps_dsph stability [--quick] [--out DIR]      # DIR/stability.md
-    python -m lammps_dsph stability --examples                 # full profile; writes
-        examples/<case>/results.json, the figures and reference/log.*.ref
-"""
+"""The stability table: every case (examples/<case>, stability_cases) x variant x scheme, one run at a
+time, tabulated (figures: stability_plots); a stopped run is a row.  ``--examples`` writes the example folders."""
 
 from __future__ import annotations
 
@@ -27,31 +14,16 @@ import numpy as np
 
 from .. import schemes
 from ..runs import Run
-from .common import Variant, example_dir, write_json
-from .progress import Progress
+from . import stability_measures as sm
+from .common import Progress, Variant, example_dir, write_json
 from .reflogs import reference_log, reference_log_name, slug
 from .stability_cases import CASES, Row, StabilityCase, plate_metrics, run_name, run_variant
-from .stability_measures import (
-    SCHEMES,
-    Metrics,
-    plate_period_theory,
-    scheme_label,
-    short_error,
-    stop_kind,
-    stop_step,
-    table_row,
-    title,
-)
 from .stability_plots import FIGURES, plate_convergence_figure, summary_figure
 
 
 def costs(quick: bool, names: Sequence[str] | None = None) -> list[float]:
     """Expected seconds of every run of the table, in the order they are run."""
-    out: list[float] = []
-    for name in names or list(CASES):
-        case = CASES[name]
-        out += [case.seconds[0 if quick else 1]] * len(case.variants(quick))
-    return out
+    return [CASES[n].seconds[0 if quick else 1] for n in names or CASES for _ in CASES[n].variants(quick)]
 
 
 def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Progress) -> list[Run]:
@@ -59,7 +31,7 @@ def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Pro
     for v in case.variants(quick):
         progress.step(f"{case.name}: {v.label}, {schemes.load().label(v.scheme)}")
         r = run_variant(case, v, work / case.name / run_name(v))
-        progress.note(f"{'completed' if r.completed else 'STOPPED: ' + short_error(r.error)} ({r.wall_time:.1f} s)")
+        progress.note(f"{'completed' if r.completed else 'STOPPED: ' + sm.short_error(r.error)} ({r.wall_time:.1f} s)")
         runs.append(r)
     return runs
 
@@ -67,11 +39,8 @@ def run_case(case: StabilityCase, quick: bool, work: pathlib.Path, progress: Pro
 def evaluate(quick: bool, work: pathlib.Path, progress: Progress,
              names: Sequence[str] | None = None) -> dict[str, list[Row]]:
     """Run the cases; per case the (case, run, table row, case metrics) of each variant."""
-    results = {}
-    for name in names or list(CASES):
-        case = CASES[name]
-        results[name] = [(case, r, table_row(r), case.metrics(r)) for r in run_case(case, quick, work, progress)]
-    return results
+    return {name: [(CASES[name], r, sm.table_row(r), CASES[name].metrics(r))
+                   for r in run_case(CASES[name], quick, work, progress)] for name in names or CASES}
 
 
 def _fmt(value: object, spec: str = ".2e") -> str:
@@ -79,27 +48,23 @@ def _fmt(value: object, spec: str = ".2e") -> str:
         return "–"
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, (int, np.integer)):
-        return str(value)
     if isinstance(value, float):
         return "nan" if not np.isfinite(value) else format(value, spec)
     return str(value)
 
 
-def _num(m: Metrics, key: str) -> float:
+def _num(m: sm.Metrics, key: str) -> float:
     value = m.get(key)
     return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else float("nan")
 
 
-def case_note(case: StabilityCase, m: Metrics) -> str:
+def case_note(case: StabilityCase, m: sm.Metrics) -> str:
     """The case-specific column of the table."""
     spacing = (f"nn spacing {_num(m, 'min_nn_spacing_ratio'):.2f}-{_num(m, 'max_nn_spacing_ratio'):.2f} dx"
                if np.isfinite(_num(m, "min_nn_spacing_ratio")) else "")
     if case.name == "oscillating-plate":
-        parts = []
-        if np.isfinite(_num(m, "period_s")):
-            parts.append(f"period {_num(m, 'period_s'):.4f} s ({100 * _num(m, 'period_rel_error'):+.1f} % vs "
-                         f"{_num(m, 'period_theory_s'):.3f})")
+        parts = [f"period {_num(m, 'period_s'):.4f} s ({100 * _num(m, 'period_rel_error'):+.1f} % vs "
+                 f"{_num(m, 'period_theory_s'):.3f})"] if np.isfinite(_num(m, "period_s")) else []
         return "; ".join(parts + ([spacing] if spacing else []))
     if case.name == "rubber-rings":
         if not spacing:
@@ -108,16 +73,12 @@ def case_note(case: StabilityCase, m: Metrics) -> str:
             spacing += (f"; ring vx {_num(m, 'ring1_velocity_start'):.2f} → "
                         f"{_num(m, 'ring1_velocity_end'):.2f} m/s")
         return spacing
-    key, note = NOTES.get(case.name, ("", _no_note))
+    key, note = NOTES.get(case.name, ("", lambda m: ""))
     return note(m) if key in m else ""
 
 
-def _no_note(m: Metrics) -> str:
-    return ""
-
-
 # the case-specific column of the other cases: (the metric that must be there, the text)
-NOTES: dict[str, tuple[str, Callable[[Metrics], str]]] = {
+NOTES: dict[str, tuple[str, Callable[[sm.Metrics], str]]] = {
     "stiff-contrast": ("steel_velocity_end", lambda m: f"steel vy {_num(m, 'steel_velocity_end'):.1f} m/s; max water "
                        f"p {_num(m, 'max_water_pressure_Pa') / 1e6:.0f} MPa"),
     "whipple-shield": ("cloud_length_m", lambda m: f"cloud L {1e3 * _num(m, 'cloud_length_m'):.1f} mm, W "
@@ -138,7 +99,7 @@ def markdown_table(rows: Sequence[Row]) -> str:
     for case, run, row, m in rows:
         status = "completed" if row["completed"] else f"stopped: `{row.get('error', '')}`"
         drift = _fmt(row.get('energy_drift')) if case.energy_conserved else "n/a"
-        lines.append(f"| {case.name} | {run.label} | {scheme_label(run)} | {status} | "
+        lines.append(f"| {case.name} | {run.label} | {sm.scheme_label(run)} | {status} | "
                      f"{drift} | {_fmt(row.get('min_rho_rel'), '.3f')} | "
                      f"{_fmt(row.get('max_fallbacks'))} | {_fmt(row.get('dt_min'))} | {_fmt(row.get('dt_max'))} | "
                      f"{case_note(case, m)} |")
@@ -153,7 +114,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
         if not sel:
             continue
         parts, verdict = [], []
-        for scheme in SCHEMES:
+        for scheme in sm.SCHEMES:
             label = schemes.load().label(scheme)
             mine = [(r, row, m) for r, row, m in sel if r.scheme == scheme]
             if not mine:
@@ -171,7 +132,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
                 text += f", completed but clumped or fractured: {', '.join(broken)}"
             if failed:
                 text += ", stopped: " + ", ".join(
-                    f"{r.label} at step {stop_step(row)} ({stop_kind(str(row.get('error', '')))})"
+                    f"{r.label} at step {sm.stop_step(row)} ({sm.stop_kind(str(row.get('error', '')))})"
                     for r, row in failed)
             parts.append(text)
             if len(ok) == len(mine) and not broken:
@@ -185,7 +146,7 @@ def summary_sentences(rows: Sequence[Row]) -> str:
 def scheme_sentence() -> str:
     """What each scheme of the table is, from examples/common/in.schemes."""
     table = schemes.load()
-    return "; ".join(f"{table.label(s)} = `{table[s].keywords or 'the package defaults'}`" for s in SCHEMES)
+    return "; ".join(f"{table.label(s)} = `{table[s].keywords or 'the package defaults'}`" for s in sm.SCHEMES)
 
 
 def stability_section(quick: bool, outdir: pathlib.Path, progress: Progress) -> str:
@@ -233,12 +194,6 @@ def work_dir() -> pathlib.Path:
     return pathlib.Path(os.environ.get("DSPH_STABILITY_WORK", "/tmp/dsph-stability"))
 
 
-def write_examples(progress: Progress, names: Sequence[str] | None = None) -> None:
-    """Full profile: each example folder's results.json, figure and reference logs
-    (the caller has planned ``costs(False, names)``)."""
-    write_examples_from(evaluate(False, work_dir(), progress, names))
-
-
 def write_examples_from(results: dict[str, list[Row]]) -> None:
     """Each evaluated case's example folder: results.json, figure and reference logs."""
     for name, items in results.items():
@@ -246,14 +201,14 @@ def write_examples_from(results: dict[str, list[Row]]) -> None:
         case = CASES[name]
         data: dict[str, object] = {"case": case.title, "profile": "full",
                                    "command": f"python -m lammps_dsph stability --examples --case {name}",
-                                   "schemes": {s: schemes.load()[s].keywords for s in SCHEMES}}
+                                   "schemes": {s: schemes.load()[s].keywords for s in sm.SCHEMES}}
         variants: dict[str, object] = {}
         refdir = folder / "reference"
         for old in list(refdir.glob(f"log.{name}.*.ref")) + list(refdir.glob(f"log.*.{name}.*.g++.*")):
             old.unlink()
         refdir.mkdir(exist_ok=True)
         for _, run, row, m in items:
-            variants[title(run)] = {"variables": dict(run.variables), **row, **m}
+            variants[sm.title(run)] = {"variables": dict(run.variables), **row, **m}
             refname = reference_log_name(run.text or "", f"{name}.{slug(run.label)}.{run.scheme}")
             (refdir / refname).write_text(reference_log(run.text, keep_rows=12) if run.text else "(no log)\n")
         data["variants"] = variants
@@ -269,14 +224,12 @@ PLATE_CONVERGENCE_DX = (0.004, 0.002, 0.001)
 
 def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGENCE_DX,
                       tend: str = "0.36", names: Sequence[str] = ("sph_contact", "dsph")) -> dict[str, object]:
-    """The plate's period against plate theory at several spacings, for each scheme with the
-    artificial stress of Gray et al. (the variants that complete): written into
-    examples/oscillating-plate/results.json as "period_convergence", keyed by scheme
-    name (the series of other schemes already there are kept)."""
+    """The plate's period against plate theory at several spacings, per scheme with artificial stress, into
+    examples/oscillating-plate/results.json ("period_convergence"; other schemes' series are kept)."""
     case = CASES["oscillating-plate"]
     path = example_dir(case.name) / "results.json"
     data = json.loads(path.read_text())
-    series: dict[str, list[Metrics]] = dict(data.get("period_convergence", {}).get("series", {}))
+    series: dict[str, list[sm.Metrics]] = dict(data.get("period_convergence", {}).get("series", {}))
     progress.plan([case.seconds[1] * (0.002 / dx) ** 3 for _ in names for dx in dxs])
     for scheme in names:
         series[scheme] = []
@@ -286,12 +239,12 @@ def plate_convergence(progress: Progress, dxs: Sequence[float] = PLATE_CONVERGEN
                                    "tend": tend})
             progress.step(f"plate convergence: {v.label}, {schemes.load().label(scheme)}")
             run = run_variant(case, v, work_dir() / "plate-convergence" / run_name(v))
-            row: Metrics = {"dx_m": dx, "particles_across": round(0.02 / dx), **table_row(run),
+            row: sm.Metrics = {"dx_m": dx, "particles_across": round(0.02 / dx), **sm.table_row(run),
                             **plate_metrics(run)}
             progress.note(f"period {_num(row, 'period_s'):.4f} s ({run.wall_time:.0f} s)")
             series[scheme].append(row)
     out: dict[str, object] = {"command": "python -m lammps_dsph stability --plate-convergence",
-                              "period_theory_s": plate_period_theory(), "tend_s": float(tend), "series": series}
+                              "period_theory_s": sm.plate_period_theory(), "tend_s": float(tend), "series": series}
     data["period_convergence"] = out
     write_json(path, data, indent=2)
     plate_convergence_figure(out, example_dir(case.name) / "period-convergence.png")
@@ -306,7 +259,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--case", action="append", choices=list(CASES), help="only these cases (with --examples)")
     parser.add_argument("--plate-convergence", action="store_true",
                         help="the plate's period at dx 4, 2, 1 mm (examples/oscillating-plate/results.json)")
-    parser.add_argument("--scheme", action="append", choices=list(SCHEMES),
+    parser.add_argument("--scheme", action="append", choices=list(sm.SCHEMES),
                         help="with --plate-convergence: only these schemes (the other series are kept)")
 
 
@@ -317,7 +270,7 @@ def job(args: argparse.Namespace) -> int:
         return 0
     if args.examples:
         progress.plan(costs(False, args.case))
-        write_examples(progress, args.case)
+        write_examples_from(evaluate(False, work_dir(), progress, args.case))
         return 0
     out = pathlib.Path(args.out)
     progress.plan(costs(args.quick))

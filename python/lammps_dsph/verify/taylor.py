@@ -1,41 +1,89 @@
-"""Taylor bar impact (3D, against experiment): our pair_style sph/solid schemes and
-LAMMPS MACHDYN pair_style smd/tlsph side by side.
-
-A rod (L0 = 25.4 mm, D0 = 7.62 mm) hits a rigid wall; the run stops when the kinetic
-energy is below 1 % of its initial value, then continues 10 us; the final length L_f
-and the impact-face diameter D_f are compared with the experiments of Johnson & Cook
-(1983).  The runs: lammps_dsph.verify.taylor_runs; the figures: taylor_figures.  Besides
-the resolution series, a time-step series runs the same shot at CFL factors 0.3, 0.15
-and 0.075 (lammps_dsph.verify.timestep).
-
-    python -m lammps_dsph taylor [--quick] [--dt-series] [--out DIR]   # DIR/taylor.md
-
-A run that fails is a row of the table (completed False, its error), never an exception.
-"""
+"""Taylor bar impact (3D) against Johnson & Cook (1983): our schemes and MACHDYN smd/tlsph, a resolution
+series and a time-step series (runs: taylor_runs; figures: taylor_figures).  A failed run is a row."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import pathlib
 import shutil
-from collections.abc import Sequence
-from dataclasses import asdict
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field
 
-from . import timestep
-from .common import write_json
-from .progress import Progress
+from .common import Progress, fmt, write_json
 from .reflogs import reference_log, reference_log_name
 from .taylor_figures import convergence_figure, final_shape_figure, profile_figure, summary, work_precision_figure
 from .taylor_runs import CASES, D0_MM, L0_MM, PEER, TaylorRun, _fmt, _pct, label, series, taylor_dir
 
+# the time-step series: a variant at several factors (-var cfl) and its table; with the factors halving,
+# order = log2 |q(f1) - q(f2)| / |q(f2) - q(f3)|
+FACTORS: tuple[float, ...] = (0.3, 0.15, 0.075)
+
+
+@dataclass
+class Point:
+    """One run of a series: its factor, steps, time, status and measured quantities."""
+
+    factor: float
+    steps: int
+    seconds: float
+    completed: bool
+    error: str = ""
+    values: Mapping[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class Series:
+    label: str
+    points: list[Point]
+
+    def value(self, point: Point, name: str) -> float:
+        return float(point.values.get(name, math.nan)) if point.completed else math.nan
+
+    def change(self, point: Point, name: str) -> float:
+        """q(factor) - q(smallest factor)."""
+        finest = min(self.points, key=lambda p: p.factor)
+        return self.value(point, name) - self.value(finest, name)
+
+    def order(self, name: str) -> float:
+        """log2 of the ratio of successive changes over the three largest factors (nan
+        if fewer than three completed runs or a change is zero)."""
+        pts = sorted(self.points, key=lambda p: -p.factor)[:3]
+        if len(pts) < 3:
+            return math.nan
+        q = [self.value(p, name) for p in pts]
+        d1, d2 = q[0] - q[1], q[1] - q[2]
+        if not all(math.isfinite(v) for v in (d1, d2)) or d1 == 0.0 or d2 == 0.0:
+            return math.nan
+        ratio = pts[0].factor / pts[1].factor
+        return math.log(abs(d1 / d2)) / math.log(ratio)
+
+
+def series_table(series: Sequence[Series], names: Sequence[str]) -> list[str]:
+    """Markdown table: one row per run, then one line per series with the orders."""
+    head = ["variant", "factor", "steps", "time (s)"]
+    for name in names:
+        head += [name, f"change of {name}"]
+    head.append("note")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for s in series:
+        for p in s.points:
+            cells = [s.label, f"{p.factor:g}", str(p.steps), f"{p.seconds:.1f}"]
+            for name in names:
+                cells += [fmt(s.value(p, name), ".4g"), fmt(s.change(p, name), ".2e")]
+            cells.append("" if p.completed else "FAILED: " + p.error.replace("|", "/")[:120])
+            lines.append("| " + " | ".join(cells) + " |")
+    lines.append("")
+    for s in series:
+        orders = "; ".join(f"{name} {fmt(s.order(name), '.2f')}" for name in names)
+        lines.append(f"- {s.label}: observed order in the time step: {orders}.")
+    return lines
+
 
 def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
-    """(case, scheme, resolutions) of a profile.  Quick: copper at 190 m/s, n = 6 and 8,
-    DSPH, SPH and smd/tlsph.  Full (about 20 min on an idle 2-core machine): copper at
-    190 m/s with DSPH and SPH at n = 5-12, CSPM at 6-10 and smd/tlsph at 5-10; steel
-    with DSPH at 5-10, SPH and smd/tlsph at 5-8; copper at 146 and 130 m/s with DSPH at
-    5-10 and SPH and smd/tlsph at 6."""
+    """(case, scheme, resolutions) of a profile: quick, copper at 190 m/s, n = 6 and 8; full, copper at 190,
+    146 and 130 m/s and steel, n = 5-12 (about 20 min on 2 cores)."""
     if quick:
         return [("cu-190", s, (6, 8)) for s in ("dsph", "sph", PEER)]
     full: list[tuple[str, str, tuple[int, ...]]] = [("cu-190", "dsph", (5, 6, 8, 10, 12, 16)),
@@ -49,13 +97,20 @@ def plan(quick: bool) -> list[tuple[str, str, tuple[int, ...]]]:
 
 
 def dt_plan(quick: bool) -> list[tuple[str, str, int]]:
-    """(case, scheme, n) of the time-step series, each at the CFL factors of
-    lammps_dsph.verify.timestep: quick, copper at 190 m/s with DSPH and SPH at n = 6; full, the
-    same at n = 8 and, at the resolution of the targets (n = 12), copper and steel with
-    the default."""
+    """(case, scheme, n) of the time-step series: quick, copper 190 m/s at n = 6; full, n = 8 and the default
+    at n = 12 for copper and steel."""
     if quick:
         return [("cu-190", "dsph", 6), ("cu-190", "sph", 6)]
     return [("cu-190", "dsph", 8), ("cu-190", "sph", 8), ("cu-190", "dsph", 12), ("steel-208", "dsph", 12)]
+
+
+DECK_CFL = 0.3   # the deck's default cfl: the resolution run is the time-step series' run at it
+
+
+def dt_factors(quick: bool, case: str, scheme: str, n: int) -> list[float]:
+    """The factors of a time-step series still to run: all but the deck's own where the resolution series has it."""
+    done = any((c, s) == (case, scheme) and n in ns for c, s, ns in plan(quick))
+    return [f for f in FACTORS if not (done and f == DECK_CFL)]
 
 
 def costs(quick: bool, dt_series: bool = False) -> list[float]:
@@ -64,7 +119,7 @@ def costs(quick: bool, dt_series: bool = False) -> list[float]:
     rate = {PEER: 2.9e-3}
     out = [rate.get(s, 4.5e-4) * n ** 4 for _, s, ns in plan(quick) for n in ns]
     if dt_series:
-        out += [4.5e-4 * n ** 4 * 0.3 / f for _, _, n in dt_plan(quick) for f in timestep.FACTORS]
+        out += [4.5e-4 * n ** 4 * 0.3 / f for c, s, n in dt_plan(quick) for f in dt_factors(quick, c, s, n)]
     return out
 
 
@@ -101,12 +156,12 @@ def dt_table(runs: Sequence[TaylorRun]) -> list[str]:
     for (case, scheme, n) in dict.fromkeys((r.case, r.scheme, r.n) for r in runs):
         mine = sorted((r for r in runs if (r.case, r.scheme, r.n) == (case, scheme, n) and r.cfl is not None),
                       key=lambda r: -float(r.cfl or 0.0))
-        rows.append(timestep.Series(
+        rows.append(Series(
             f"{case} {label(scheme)}, n = {n}",
-            [timestep.Point(float(r.cfl or 0.0), r.steps, r.wall_time, r.completed, r.error,
+            [Point(float(r.cfl or 0.0), r.steps, r.wall_time, r.completed, r.error,
                             {"L_f (mm)": r.length, "D_f (mm)": r.diameter, "energy balance": r.energy_balance})
              for r in mine]))
-    return timestep.table(rows, ("L_f (mm)", "D_f (mm)", "energy balance"))
+    return series_table(rows, ("L_f (mm)", "D_f (mm)", "energy balance"))
 
 
 def write_results(runs: Sequence[TaylorRun], path: pathlib.Path, quick: bool, elapsed: float) -> None:
@@ -124,10 +179,8 @@ def write_results(runs: Sequence[TaylorRun], path: pathlib.Path, quick: bool, el
 
 def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse: bool = False,
                    dt_series: bool = False) -> str:
-    """Run the profile (the caller has planned ``costs(quick, dt_series)``), write the
-    figures, taylor-results.json and the runs' files into outdir, and return the markdown
-    section "## Taylor bar (3D, experiment)".  With reuse, completed runs already in
-    outdir/taylor-runs are not rerun (their wall time is the one measured then)."""
+    """Run the profile, write the figures, taylor-results.json and the runs into outdir, return the section
+    (with reuse, completed runs in outdir/taylor-runs are not rerun)."""
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     start = progress.elapsed()
@@ -135,8 +188,12 @@ def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse:
     for name, scheme, resolutions in plan(quick):
         runs += series(CASES[name], scheme, resolutions, outdir / "taylor-runs", progress, reuse)
     if dt_series:
+        by = {(r.case, r.scheme, r.n): r for r in runs if r.cfl is None}
         for name, scheme, n in dt_plan(quick):
-            runs += series(CASES[name], scheme, (n,), outdir / "taylor-runs", progress, reuse, timestep.FACTORS)
+            factors = dt_factors(quick, name, scheme, n)
+            if DECK_CFL not in factors:
+                runs.append(dataclasses.replace(by[(name, scheme, n)], cfl=DECK_CFL))
+            runs += series(CASES[name], scheme, (n,), outdir / "taylor-runs", progress, reuse, factors)
     elapsed = progress.elapsed() - start
     write_results(runs, outdir / "taylor-results.json", quick, elapsed)
     resolution = [r for r in runs if r.cfl is None]
@@ -155,7 +212,7 @@ def taylor_section(quick: bool, outdir: pathlib.Path, progress: Progress, reuse:
     if dt_series:
         lines += ["### Time-step series", "",
                   "The same shot at the CFL factors "
-                  f"{', '.join(f'{f:g}' for f in timestep.FACTORS)} of fix sph/solid/dt (`-var cfl`; the "
+                  f"{', '.join(f'{f:g}' for f in FACTORS)} of fix sph/solid/dt (`-var cfl`; the "
                   "resolution series above uses 0.3). Change = the value minus that at the smallest factor; "
                   "order = log2 of the ratio of the successive changes (the time-step error's order, if the "
                   "series is in its asymptotic range).", ""]

@@ -1,24 +1,6 @@
-"""Final profiles r(z) of Taylor rods: measured, computed from a dump, and their error.
-
-The measured profiles (examples/taylor-bar/measured-profiles.csv) give the radius r
-at heights z above the impact face.  A computed profile is made from a final dump of
-examples/taylor-bar/in.taylor-bar (rod axis z, anvil at z = 0): the faces at z_min -
-dx/2 and z_max + dx/2 (as the deck's L_f), the rod cut into slices of thickness dz
-(default dx) whose radius is the outer envelope ``max |(x, y) - axis| + dx/2`` (method
-"max", the default and the deck's D_f convention) or ``sqrt(V / (pi dz))`` of the
-particles' volume in the slice (method "area"); the axis is the centroid unless given.
-On lattice rods of the measured copper shape the envelope gives profile errors 0.069 /
-0.038 / 0.033 at dx = 0.95 / 0.48 / 0.25 mm, the area method 0.01-0.03
-(python/tests/test_taylor_profile.py).
-
-The profile error is the area between the curves over the measured area,
-E = int_0^Z |r_c - r_m| dz / int_0^Z r_m dz, Z = max(L_c, L_m), both curves linear
-between their points, the computed one constant to z = 0 and to L_c, r = 0 beyond a
-rod's end (a length error counts as missing or extra area); the radius errors are
-also given at z = 0, 2, 5 and 10 mm.  Lengths in mm; dump positions in m (``scale``).
-
-    python -m lammps_dsph taylor-profile out/final.dump --material copper --dx 0.0009525
-"""
+"""Final profiles r(z) of Taylor rods: measured (examples/taylor-bar/measured-profiles.csv), computed from a
+dump (slices of thickness dz, radius the outer envelope max |(x, y) - axis| + dx/2 or sqrt(V / (pi dz))), and the
+profile error E = int |r_c - r_m| dz / int r_m dz over [0, max(L_c, L_m)].  Lengths in mm, dumps in m."""
 
 from __future__ import annotations
 
@@ -32,7 +14,7 @@ import numpy as np
 
 from ..dumps import read_frame
 from ..session import repo_root
-from .plots import decorate, save
+from .common import decorate, pyplot, save
 
 PROBE_HEIGHTS_MM: tuple[float, ...] = (0.0, 2.0, 5.0, 10.0)
 
@@ -54,15 +36,11 @@ class Profile:
         return np.where((z < 0.0) | (z > self.length_mm), 0.0, r)
 
 
-def measured_csv() -> str:
-    return os.path.join(repo_root(), "examples", "taylor-bar", "measured-profiles.csv")
-
-
 def load_measured(material: str, path: str | None = None) -> Profile:
     """The measured profile of a material ('copper' or 'steel') from the CSV file."""
     z: list[float] = []
     r: list[float] = []
-    with open(path or measured_csv()) as fh:
+    with open(path or os.path.join(repo_root(), "examples", "taylor-bar", "measured-profiles.csv")) as fh:
         rows = csv.DictReader(line for line in fh if not line.startswith("#"))
         for row in rows:
             if row["material"] == material:
@@ -136,9 +114,7 @@ class ProfileError:
 
 def profile_error(computed: Profile, measured: Profile, cells: int = 40000,
                   probes: Sequence[float] = PROBE_HEIGHTS_MM) -> ProfileError:
-    """E = int |r_c - r_m| dz / int r_m dz on [0, max(L_c, L_m)] (see the module text).
-
-    The grid has 'cells' uniform panels plus every profile point and both rod ends."""
+    """E on a grid of 'cells' panels plus every profile point and both rod ends."""
     top = max(computed.length_mm, measured.length_mm)
     nodes = np.concatenate([np.linspace(0.0, top, cells + 1), computed.z_mm, measured.z_mm,
                             [computed.length_mm, measured.length_mm]])
@@ -167,11 +143,7 @@ def compare_dump(dump: str, material: str, dx: float, method: str = "max",
 
 def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, title: str = "") -> None:
     """Computed profiles (steps at their slice radii) over the measured one (points and line)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5.5, 6.5))
+    fig, ax = pyplot().subplots(figsize=(5.5, 6.5))
     zm = np.linspace(0.0, measured.length_mm, 400)
     ax.plot(measured.radius(zm), zm, "k-", lw=1.4, label=measured.label)
     ax.plot(measured.r_mm, measured.z_mm, "ko", ms=4)
@@ -179,14 +151,11 @@ def plot_profiles(computed: Sequence[Profile], measured: Profile, path: str, tit
         z = np.concatenate([[0.0], prof.z_mm, [prof.length_mm]])
         r = np.concatenate([[prof.r_mm[0]], prof.r_mm, [prof.r_mm[-1]]])
         ax.plot(r, z, "-", lw=1.1, label=prof.label)
-    decorate(ax, "r (mm)", "z above the impact face (mm)", grid="")
+    decorate(ax, "r (mm)", "z above the impact face (mm)", title, fontsize=9)
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
     ax.set_aspect("equal")
-    ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper right")
-    if title:
-        ax.set_title(title, fontsize=9)
     fig.tight_layout()
     save(fig, path, 130)
 
@@ -200,7 +169,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def job(args: argparse.Namespace) -> int:
-    """The comparison with the options of add_arguments (python -m lammps_dsph taylor-profile)."""
     computed, measured, err = compare_dump(args.dump, args.material, args.dx, args.method)
     print(f"L_f computed {err.length_computed_mm:.3f} mm, measured {err.length_measured_mm:.3f} mm")
     print(f"profile error {err.error:.4f}")

@@ -1,6 +1,4 @@
-"""The runs of the Taylor bar (lammps_dsph.verify.taylor): the shots, one run of
-examples/taylor-bar/in.taylor-bar (a scheme of the table) or in.taylor-bar-tlsph (the
-peer), its final length, diameter and profile error, and the series of runs."""
+"""The Taylor bar's runs: the shots, one run of in.taylor-bar or in.taylor-bar-tlsph, and series of runs."""
 
 from __future__ import annotations
 
@@ -14,8 +12,7 @@ from dataclasses import asdict, dataclass, field
 from .. import schemes
 from ..runs import run_deck
 from . import taylor_profile
-from .common import example_dir
-from .progress import Progress
+from .common import Progress, example_dir, fmt
 
 L0_MM = 25.4
 D0_MM = 7.62
@@ -90,14 +87,8 @@ def _rel(value: float, ref: float | None) -> float:
 
 
 def spacing(n: int) -> float:
-    """Particle spacing (m) for about n particles across the diameter, such that L0/dx is
-    a whole number (the lattice's layers span L0; the deck scales the mass to the rod's):
-    L0 / round(n L0 / D0), D0/dx = n exactly for n a multiple of 3."""
+    """Spacing (m) for about n particles across, with L0/dx whole: L0 / round(n L0 / D0)."""
     return L0_MM * 1e-3 / round(n * L0_MM / D0_MM)
-
-
-def deck_for(scheme: str) -> pathlib.Path:
-    return taylor_dir() / ("in.taylor-bar-tlsph" if scheme == PEER else "in.taylor-bar")
 
 
 def deck_variables(case: Shot, scheme: str, n: int, cfl: float | None = None) -> dict[str, str]:
@@ -126,7 +117,8 @@ def run_case(case: Shot, scheme: str, n: int, workdir: pathlib.Path, timeout: fl
              cfl: float | None = None) -> TaylorRun:
     """Run one case with a scheme of the table or the peer 'tlsph' at n particles
     across the diameter; the run's files (log.lammps, final.dump) stay in workdir."""
-    run = run_deck(deck_for(scheme), deck_variables(case, scheme, n, cfl), out_dir=workdir,
+    deck = taylor_dir() / ("in.taylor-bar-tlsph" if scheme == PEER else "in.taylor-bar")
+    run = run_deck(deck, deck_variables(case, scheme, n, cfl), out_dir=workdir,
                    label=f"{case.name} {scheme} n={n}", timeout=timeout)
     out = TaylorRun(case.name, scheme, n, spacing(n) * 1e3, wall_time=run.wall_time, cfl=cfl)
     values = parse_final(run.text)
@@ -182,9 +174,7 @@ def run_folder(case: str, scheme: str, n: int, cfl: float | None = None) -> str:
 
 def series(case: Shot, scheme: str, resolutions: Sequence[int], workdir: pathlib.Path, progress: Progress,
            reuse: bool = False, cfls: Sequence[float | None] = (None,)) -> list[TaylorRun]:
-    """One scheme on one case at several resolutions (n across the diameter) and time-step
-    factors.  With reuse, a completed run saved in its folder (run.json) is taken instead
-    of rerun."""
+    """One scheme on one case over resolutions and time-step factors (with reuse, a saved run.json is taken)."""
     runs = []
     for n in resolutions:
         for cfl in cfls:
@@ -206,10 +196,9 @@ def series(case: Shot, scheme: str, resolutions: Sequence[int], workdir: pathlib
     return runs
 
 
-
 def _fmt(value: float, spec: str = ".2f") -> str:
-    return format(value, spec) if math.isfinite(value) else "–"
+    return fmt(value, spec)
 
 
 def _pct(value: float) -> str:
-    return f"{100 * value:+.1f}" if math.isfinite(value) else "–"
+    return fmt(100 * value, "+.1f")

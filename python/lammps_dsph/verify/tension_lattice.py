@@ -1,13 +1,5 @@
-"""The tensile instability on a periodic lattice (examples/tension-lattice): a square
-lattice of an elastic solid under uniform hydrostatic tension or compression, with one
-small displacement mode, and the growth rate of that mode per scheme and option.
-
-The exact answer: an elastic body whose stress is far below its moduli is stable, so a
-small mode keeps the kinetic energy the perturbation gives it.  A positive growth rate
-is the scheme's own instability (no free surface, contact or geometry is involved).
-
-    python -m lammps_dsph tension-lattice [--out examples/tension-lattice]
-"""
+"""The tensile instability on a periodic lattice in uniform tension (examples/tension-lattice): the growth
+rate of one small mode per scheme and option; exact answer: stable."""
 
 from __future__ import annotations
 
@@ -107,13 +99,13 @@ def run_mode(option: Variant, mode: Mode, strain: float = 1e-3, cfl: float = CFL
     run = run_deck(deck_path("tension-lattice"), variables, label=f"{option.label} {mode.name} strain {strain:g}",
                    history=HISTORY)
     h = run.history
-    done = run.completed and len(h.get("step", [])) > 0
-    nan = math.nan
-    return ModeRun(option=option.label, mode=mode.name, strain=strain, completed=done, error=run.error,
-                   growth=growth_rate(h["step"], h["kinetic"], cfl) if done else nan,
-                   kinetic_early=window_max(h["step"], h["kinetic"], early) if done else nan,
-                   kinetic_late=window_max(h["step"], h["kinetic"], late) if done else nan,
-                   energy_error_max=float(np.max(np.abs(h["energy_error"]))) if done else nan)
+    if not (run.completed and len(h.get("step", [])) > 0):
+        return ModeRun(option.label, mode.name, strain, False, run.error, *[math.nan] * 4)
+    return ModeRun(option=option.label, mode=mode.name, strain=strain, completed=True, error=run.error,
+                   growth=growth_rate(h["step"], h["kinetic"], cfl),
+                   kinetic_early=window_max(h["step"], h["kinetic"], early),
+                   kinetic_late=window_max(h["step"], h["kinetic"], late),
+                   energy_error_max=float(np.max(np.abs(h["energy_error"]))))
 
 
 def markdown(runs: Sequence[ModeRun], strain: float) -> list[str]:

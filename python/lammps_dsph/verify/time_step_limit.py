@@ -1,14 +1,6 @@
-"""The stability limit of the time step (examples/time-step-limit): for linear elastic
-particle sets, the largest frequency omega_max of the linearised scheme
-(lammps_dsph.verify.leapfrog_limit, numpy) against the code run at a fixed time step just
-below and just above 2/omega_max; and how the sound-speed criterion of fix
-sph/solid/dt, dt = C h/(c lambda_max(B)), relates to that limit.  With the pair
-style's stress_diffusion the criterion also carries the damped-leapfrog factor of the
-diffusion (doc/fix_sph_solid_dt.rst); there the largest stable multiple of the
-criterion's step is found by bisection (diffusion_margin).
-
-    python -m lammps_dsph time-step-limit [--out examples/time-step-limit]
-"""
+"""The stability limit of the time step (examples/time-step-limit): omega_max of the linearised scheme
+(leapfrog_limit) against runs at fixed dt around 2/omega_max, the sound-speed criterion of fix sph/solid/dt, and
+with stress_diffusion the largest stable multiple of its step (bisection)."""
 
 from __future__ import annotations
 
@@ -155,22 +147,15 @@ def diffusion_margin(case: ParticleSet, kappa: float) -> Margin:
 
 
 def diffusion_markdown(margins: Sequence[dict[str, object]]) -> str:
-    lines = ["| set | stress_diffusion κ | criterion step (cfl 1) | stable at | unstable at |",
-             "|---|---|---|---|---|"]
-    for m in margins:
-        lines.append(f"| {m['case']} | {m['kappa']:g} | {m['criterion_dt']:.4g} | {m['stable']:.2f}× | "
-                     f"{m['unstable']:.2f}× |")
+    lines = ["| set | stress_diffusion κ | criterion step (cfl 1) | stable at | unstable at |", "|---|---|---|---|---|"]
+    lines += [f"| {m['case']} | {m['kappa']:g} | {m['criterion_dt']:.4g} | {m['stable']:.2f}× | {m['unstable']:.2f}× |"
+              for m in margins]
     return "\n".join(lines)
 
 
 def lattice_table() -> list[dict[str, float]]:
-    rows = []
-    for dim in (1, 2, 3):
-        for hdx in (1.2, 1.3, 1.5):
-            lim = lattice_limit(dim, hdx)
-            rows.append({"dim": dim, "h_over_dx": hdx, "h_gmax": lim.h_gmax, "cfl_limit": lim.cfl_limit,
-                         "beta_h": lim.beta_h})
-    return rows
+    return [{"dim": dim, "h_over_dx": hdx, "h_gmax": lim.h_gmax, "cfl_limit": lim.cfl_limit, "beta_h": lim.beta_h}
+            for dim in (1, 2, 3) for hdx in (1.2, 1.3, 1.5) for lim in (lattice_limit(dim, hdx),)]
 
 
 def markdown(results: dict[str, object]) -> str:

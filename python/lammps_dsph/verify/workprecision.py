@@ -7,12 +7,11 @@ import os
 import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Protocol, TypeVar
 
 import numpy as np
 
-from ..runs import Run
-from .plots import decorate, pyplot, save
+from .common import decorate, pyplot, save
 
 FLOOR = 1e-16        # an error of exactly 0 is plotted at this value
 PEERS = ("smd/ulsph (MACHDYN)",)
@@ -83,9 +82,7 @@ def series(rows: Sequence[Row], problem: str, error: str) -> dict[str, list[Row]
 
 
 def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Problem | None = None) -> list[str]:
-    """Work-precision (error against run time, points labelled by resolution) and
-    convergence (error against spacing, fitted slopes) of one error; the error history
-    against simulated time of the finest run of each scheme where there is one."""
+    """Work-precision and convergence figures of one error, and the error history of each scheme's finest run."""
     plt = pyplot()
     names = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
@@ -98,14 +95,10 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
             axes[0].annotate(str(r.n), (ti, ei), fontsize=7, textcoords="offset points", xytext=(3, 3))
         dx = [_spacing(r) for r in rs]
         axes[1].loglog(dx, e, style, label=f"{scheme} (slope {slope([r.n for r in rs], e, dx):.2f})")
-    axes[0].set_xlabel("run time (s)")
-    axes[1].set_xlabel(spec.spacing_label if spec else "particle spacing")
-    for ax in axes:
-        decorate(ax, "", f"{error.replace('_', ' ')} error", grid="both")
-        if ax.get_legend_handles_labels()[0]:   # no completed run: no legend
-            ax.legend(fontsize=7)
-    axes[0].set_title(f"{problem}: work-precision (labels: resolution)", fontsize=9)
-    axes[1].set_title(f"{problem}: convergence (exact 0 plotted at {FLOOR:g})", fontsize=9)
+    for ax, xlabel, title in ((axes[0], "run time (s)", f"{problem}: work-precision (labels: resolution)"),
+                              (axes[1], spec.spacing_label if spec else "particle spacing",
+                               f"{problem}: convergence (exact 0 plotted at {FLOOR:g})")):
+        decorate(ax, xlabel, f"{error.replace('_', ' ')} error", title, legend=7, grid="both", fontsize=9)
     name = f"{problem}-{error}.png"
     save(fig, os.path.join(folder, name))
     names.append(name)
@@ -116,9 +109,9 @@ def figures(rows: Sequence[Row], problem: str, error: str, folder: str, spec: Pr
             finest = max((r for r in hist if r.scheme == scheme), key=lambda r: r.n)
             ax.semilogy(finest.history["t"], np.maximum(finest.history["error"], FLOOR),
                         "--" if scheme in PEERS else "-", label=f"{scheme}, n={finest.n}")
-        ax.set_xlabel(spec.history_xlabel if spec and spec.history_xlabel else "simulated time t / (2L/c_L)")
-        ax.set_ylabel(spec.history_label if spec and spec.history_label else "|striker mean velocity - exact| / v")
-        decorate(ax, "", "", f"{problem}: error against simulated time", legend=7, fontsize=9)
+        decorate(ax, spec.history_xlabel if spec and spec.history_xlabel else "simulated time t / (2L/c_L)",
+                 spec.history_label if spec and spec.history_label else "|striker mean velocity - exact| / v",
+                 f"{problem}: error against simulated time", legend=7, fontsize=9)
         name = f"{problem}-history.png"
         save(fig, os.path.join(folder, name))
         names.append(name)
@@ -131,10 +124,6 @@ def pareto(rows: Sequence[Row], problem: str, error: str) -> list[str]:
            if r.problem == problem and r.completed and error in r.errors and np.isfinite(r.errors[error])]
     best = {s for t, e, s in pts if not any(t2 <= t and e2 < e for t2, e2, _ in pts)}
     return [s for s in schemes_of(rows, problem) if s in best]
-
-
-def _finest(rows: Sequence[Row], problem: str, error: str) -> dict[str, Row]:
-    return {s: rs[-1] for s, rs in series(rows, problem, error).items()}
 
 
 def problem_summary(rows: Sequence[Row], spec: Problem) -> str:
@@ -151,7 +140,7 @@ def problem_summary(rows: Sequence[Row], spec: Problem) -> str:
 
 def _error_summary(rows: Sequence[Row], spec: Problem, error: str) -> str:
     best = pareto(rows, spec.name, error)
-    fin = _finest(rows, spec.name, error)
+    fin = {s: rs[-1] for s, rs in series(rows, spec.name, error).items()}   # the finest run of each scheme
     if not fin:
         return f"{error.replace('_', ' ')}: no completed run."
     top = min(fin.values(), key=lambda r: r.errors[error])
@@ -193,13 +182,21 @@ def table(rows: Sequence[Row], spec: Problem) -> list[str]:
     return lines
 
 
-R = TypeVar("R", bound=Run)
+class Timed(Protocol):
+    """What ``timed`` needs of a run: whether it completed and its time (runs.Run, bars.BarResult)."""
+
+    @property
+    def completed(self) -> bool: ...
+
+    @property
+    def time(self) -> float: ...
+
+
+R = TypeVar("R", bound=Timed)
 
 
 def timed(make: Callable[[], R], short: float = SHORT_RUN, repeats: int = REPEATS) -> tuple[R, float, int]:
-    """Run once; if the run completed in less than ``short`` s, repeat it (up to
-    ``repeats`` runs in all) and keep the median time.  Returns the first run, the time
-    and the number of runs."""
+    """Run once, repeated up to ``repeats`` runs if shorter than ``short`` s: the first run, median time, count."""
     run = make()
     times = [run.time]
     while run.completed and times[0] < short and len(times) < repeats:
