@@ -237,3 +237,43 @@ def rod_plate_job(args: argparse.Namespace) -> int:
 
 def add_rod_plate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dx", default="0.0004", help="the spacing of the r-z and 3D pair (m)")
+
+
+# ------------------------------------------------------------------ the report's section
+
+
+def report_section(quick: bool) -> str:
+    """The report's r-z section: the breathing series run now (10, 20 rings quick; to 80
+    full) and the Taylor bar in r-z as examples/taylor-bar/results-rz.json holds it (the
+    taylor-rz job makes it: 40 min at D0/dx = 96)."""
+    example = os.path.join(repo_root(), "examples", "axisymmetric")
+    deck = os.path.join(example, "in.breathing")
+    rings = RINGS[:2] if quick else RINGS
+    lines = ["## Axisymmetric (r-z)", "",
+             "Breathing mode of a long elastic cylinder against the root of x J0(x) = β J1(x) "
+             "(examples/axisymmetric), run now:", "",
+             "| rings across R | axis | period error | max abs(E − E0)/E0 | loop time (s) |", "|---|---|---|---|---|"]
+    for axis in AXES:
+        for n in rings:
+            r = breathing(deck, n, axis)
+            if r["completed"]:
+                lines.append(f"| {n} | {axis} | {float(str(r['period_error'])):.3e} | "
+                             f"{float(str(r['energy_error'])):.2e} | {float(str(r['loop_time_s'])):.2f} |")
+            else:
+                lines.append(f"| {n} | {axis} | FAILED: {r.get('error', '')} | | |")
+    path = os.path.join(repo_root(), "examples", "taylor-bar", "results-rz.json")
+    if os.path.exists(path):
+        with open(path) as fh:
+            data = json.load(fh)
+        lines += ["", "Taylor bar in r-z (examples/taylor-bar/results-rz.json, made by `python -m lammps_dsph "
+                  "taylor-rz`; the 3D runs are in the Taylor section):", "",
+                  "| material | D0/dx | CFL | axis | L_f (mm) | D_f (mm) | profile error | loop time (s) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in data["runs"]:
+            lines.append(f"| {r['material']} | {r['n']} | {r['cfl']} | {r['axis']} | {r['L_mm']:.3f} | "
+                         f"{r['D_mm']:.3f} | {100 * r['profile_error']:.1f} % | {r['loop_time_s']:.1f} |")
+        for key, value in data.items():
+            if key.endswith("_L_mm_extrapolated"):
+                lines.append(f"\n{key.split('_')[0]}: extrapolated L_f {value['value']:.2f} mm, observed order "
+                             f"{value['order']:.2f} (from D0/dx = {value.get('from_n', '')})")
+    return "\n".join(lines) + "\n"

@@ -139,14 +139,16 @@ class Section:
 
 def sections(quick: bool, outdir: Path, dt_series: bool = False) -> list[Section]:
     """The stability table and the Taylor bar (with its time-step series if asked)."""
-    from . import failure_report, piston_check
+    from . import axisymmetric, failure_report, piston_check
     return [Section("Elastic-plastic piston", piston_check.costs(quick),
                     lambda progress: piston_check.piston_section(quick, outdir, progress)),
             Section("Failure models", [], lambda progress: failure_report.failure_section()),
             Section("Stability", stability.costs(quick),
                     lambda progress: stability.stability_section(quick, outdir, progress)),
             Section("Taylor bar", taylor.costs(quick, dt_series),
-                    lambda progress: taylor.taylor_section(quick, outdir, progress, dt_series=dt_series))]
+                    lambda progress: taylor.taylor_section(quick, outdir, progress, dt_series=dt_series)),
+            Section("Axisymmetric (r-z)", [2.0] if quick else [25.0],
+                    lambda progress: axisymmetric.report_section(quick))]
 
 
 def run_section(section: Section, progress: Progress) -> tuple[str, str]:
