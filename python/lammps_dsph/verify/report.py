@@ -147,7 +147,7 @@ def sections(quick: bool, outdir: Path, dt_series: bool = False) -> list[Section
                     lambda progress: stability.stability_section(quick, outdir, progress)),
             Section("Taylor bar", taylor.costs(quick, dt_series),
                     lambda progress: taylor.taylor_section(quick, outdir, progress, dt_series=dt_series)),
-            Section("Axisymmetric (r-z)", [2.0] if quick else [25.0],
+            Section("Axisymmetric (r-z)", [],
                     lambda progress: axisymmetric.report_section(quick))]
 
 
