@@ -26,6 +26,14 @@
 using namespace LAMMPS_NS;
 using namespace SPHDSPH;
 
+// the pair bodies of the passes are lambdas called from the neighbour loop and from the
+// axis images' loop: inlined into both, so the hot loop pays no call per pair
+#if defined(__GNUC__) || defined(__clang__)
+#define DSPH_INLINE __attribute__((always_inline))
+#else
+#define DSPH_INLINE
+#endif
+
 /* ----------------------------------------------------------------------
    p, c, V = m/rho, Z = rho c and sigma (or sigma/rho^2) on owned and ghost atoms
    c^2 = dp/drho|_s + 4G/(3 rho) (longitudinal wave speed of a solid)
@@ -335,10 +343,11 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
   // sums into the row si; j's into its row when jsum.  Returns 1 for a contact pair
   // in the estimates (and the forces).  The axis images of the axisymmetric mode call it
   // with an image in the role of i and jsum only.
-  auto pair_terms = [&](int i, int itype, const SolidAtom &ai, double *si, double *gs, double *as,
-                        double &rhodot, int j, int jtype, const SolidAtom &aj, const double *dx,
-                        double r, double dwr, bool jsum) -> char {
-    const double *vi = ai.v;
+  // vi: i's velocity (a local copy: the sums written here cannot alias it)
+  auto pair_terms = [&](int i, int itype, const SolidAtom &ai, const double *vi, double *si,
+                        double *gs, double *as, double &rhodot, int j, int jtype,
+                        const SolidAtom &aj, const double *dx, double r, double dwr,
+                        bool jsum) DSPH_INLINE -> char {
     char in_contact = 0;
     double dv[D];    // v_j - v_i
     for (int k = 0; k < D; ++k) dv[k] = aj.v[k] - vi[k];
@@ -423,6 +432,11 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
     const CubicSpline *kern = &kernels_[(size_t) itype * ntp1];
     const double *cutsqi = cutsq[itype];
     const SolidAtom &ai = rec[i];
+    double xi[D], vi[D];
+    for (int k = 0; k < D; ++k) {
+      xi[k] = ai.x[k];
+      vi[k] = ai.v[k];
+    }
     double *si = sums + (size_t) i * stride;
     double gs[D * D] = {}, as[NA] = {};
     double rhodot = 0.0;
@@ -436,7 +450,7 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       const SolidAtom &aj = rec[j];
       double dx[D], rsq = 0.0;
       for (int k = 0; k < D; ++k) {
-        dx[k] = ai.x[k] - aj.x[k];
+        dx[k] = xi[k] - aj.x[k];
         rsq += dx[k] * dx[k];
       }
       if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
@@ -444,8 +458,8 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       const double dwr = kern[jtype].derivative(r) / r;    // grad_i W = dx * dwr
       pair_dwr[pairs] = dwr;
       pair_j[pairs] = j;
-      pair_contact[pairs] = pair_terms(i, itype, ai, si, gs, as, rhodot, j, jtype, aj, dx, r, dwr,
-                                       HALF && (newton || j < nlocal));
+      pair_contact[pairs] = pair_terms(i, itype, ai, vi, si, gs, as, rhodot, j, jtype, aj, dx, r,
+                                       dwr, HALF && (newton || j < nlocal));
       ++pairs;
     }
     for (int k = 0; k < D * D; ++k) si[S::G + k] += gs[k];
@@ -470,8 +484,8 @@ template <int D, bool HALF> void PairSPHSolid::gradient_sums(int iifrom, int iit
       const double r = std::sqrt(rsq);
       const double dwr = kernels_[(size_t) mtype * ntp1 + atype].derivative(r) / r;
       double gs[D * D], as[NA], rhodot = 0.0;
-      axis_.contact[e] = pair_terms(m, mtype, am, scratch.data(), gs, as, rhodot, a, atype, aa, dx,
-                                    r, dwr, true);
+      axis_.contact[e] = pair_terms(m, mtype, am, am.v, scratch.data(), gs, as, rhodot, a, atype,
+                                    aa, dx, r, dwr, true);
       axis_.dwr[e] = dwr;
     }
   }
@@ -804,7 +818,7 @@ template <int D, bool HALF> void PairSPHSolid::momentum_pass(int iifrom, int iit
   // tally: the pair's virial (not for the axis images)
   auto pair_force = [&](int i, int itype, const SolidAtom &ai, double *fi, double &ei, int j,
                         int jtype, const SolidAtom &aj, double dwr, bool in_contact, bool jsum,
-                        bool tally) {
+                        bool tally) DSPH_INLINE {
     const bool same_side = failure ? !rule_.contact(itype, jtype, ai.D, aj.D) : rule_.row(itype)[jtype];
     const size_t ij = (size_t) itype * ntp1 + jtype;
     // v_ij of the viscosity (this step's velocity) and of the pair work (vw: see
