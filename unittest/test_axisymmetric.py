@@ -250,3 +250,19 @@ def test_uniaxial_piston_along_the_axis_matches_the_plane_strain_answer(run_deck
     s_zz, s_rr = piston_plateau(Material(rho0=RHO0, c0=C0, G=G, Y=1e30), 5.0)
     for key, exact in (("szz", s_zz), ("srr", s_rr), ("stt", s_rr)):
         assert abs(got[key] / exact - 1.0) < 0.015, (key, got[key], exact)
+
+
+@pytest.mark.parametrize("n", [12, 24, 64])
+def test_taylor_rz_deck_builds_the_nominal_rod(run_deck, n):
+    """examples/taylor-bar/in.taylor-bar-rz: L0 = 25.4 mm and the mass rho0 pi R^2 L0 of the
+    copper rod exact at D0/dx = n (the rings' masses scaled to it where R/dx is not whole)."""
+    from lammps_dsph.verify.taylor_runs import spacing
+
+    deck = example("taylor-bar", "in.taylor-bar-rz")
+    proc = run_deck(f"include {deck}\n", variables={"dx": repr(spacing(n)), "setup_only": "1"})
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    words = next(x for x in proc.stdout.splitlines() if x.startswith("TAYLOR_SETUP")).split()
+    got = {k: float(words[words.index(k) + 1]) for k in ("mass", "length", "diameter")}
+    assert got["mass"] == pytest.approx(8960 * np.pi * 0.00381**2 * 0.0254, rel=1e-9)
+    assert got["length"] == pytest.approx(0.0254, rel=1e-9)
+    assert abs(got["diameter"] / 0.00762 - 1.0) < 1.0 / n
