@@ -135,8 +135,8 @@ write_dump all custom rz.dump id x y vx vy c_s[1] c_s[2] c_s[3] modify sort id f
 
 
 def _rz_dump(run_deck, name: str, nprocs: int = 1, pre: str = "") -> dict:
-    text = pre + open(BREATHING).read().replace(
-        "fix int all sph/solid", "fix int all sph/solid\ncompute s all sph/solid/atom hoop_stress stress/xx hoop_strain")
+    hoop = "compute s all sph/solid/atom hoop_stress stress/xx hoop_strain"
+    text = pre + open(BREATHING).read().replace("fix int all sph/solid", "fix int all sph/solid\n" + hoop)
     path = run_deck.path(f"in.{name}")
     with open(path, "w") as fh:
         fh.write(text)
