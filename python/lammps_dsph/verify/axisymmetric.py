@@ -18,7 +18,7 @@ import numpy as np
 
 from ..runs import Run, run_deck
 from ..session import repo_root
-from .common import decorate, pyplot, save
+from .common import decorate, pyplot, save, write_json
 from .rz_exact import ElasticCylinder, breathing_mode, midpoint_homologous_density
 from .taylor_profile import load_measured, profile_error, simulated_profile
 from .taylor_runs import spacing
@@ -104,9 +104,7 @@ def run_example(example_dir: str, rings: Sequence[int] = RINGS) -> dict[str, obj
         "breathing_energy_order": {a: orders(s, "energy_error") for a, s in series.items()},
         "homologous": [homologous(os.path.join(example_dir, "in.homologous"), a) for a in AXES],
     }
-    with open(os.path.join(example_dir, "results.json"), "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(os.path.join(example_dir, "results.json"), data)
     figure(rows, os.path.join(example_dir, "breathing.png"))
     return data
 
@@ -190,9 +188,7 @@ def taylor_job(args: argparse.Namespace) -> int:
     example = os.path.join(repo_root(), "examples", "taylor-bar")
     data = taylor_job_rows(example, tuple(int(n) for n in args.rings.split(",")))
     path = os.path.join(example, "results-rz.json")
-    with open(path, "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(path, data)
     print(json.dumps({k: v for k, v in data.items() if k != "runs"}, indent=1))
     print(f"Metrics: {path}")
     return 0
@@ -228,9 +224,7 @@ def rod_plate_job(args: argparse.Namespace) -> int:
     if rz["completed"] and three["completed"]:
         data["rz_over_3d"] = {k: float(str(rz[k])) / float(str(three[k])) - 1.0 for k in ROD_PLATE_KEYS[:5]}
         data["cost_ratio_3d_over_rz"] = float(str(three["loop_time_s"])) / float(str(rz["loop_time_s"]))
-    with open(os.path.join(example, "results.json"), "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
+    write_json(os.path.join(example, "results.json"), data)
     print(json.dumps(data, indent=1))
     return 0
 
